@@ -1,0 +1,166 @@
+"""Catalogue files (HDF5).  One file per (potential, mixing, ratio, cutoff).
+
+Layout (documented in README.md):
+  /                      attrs: format, format_version, package_version, created,
+                         potential_m, potential_n, mixing, ratio, cutoff, sigma_S, sigma_L,
+                         contact_rule, canonical_geometry_rule, index_rule, species_codes,
+                         growth_* (every GrowthSettings field), nmax
+  /N{n}/{n_S}S{n_L}L     attrs: n, n_S, n_L, n_clusters, n_isostatic, n_hyperstatic,
+                         n_hypostatic, n_variants, stats_* (growth statistics)
+      index (K,) int, positions (K,N,2), species (K,N) int8, energy (K,),
+      energy_per_bubble (K,), n_contacts (K,), contacts (K,N,N) uint8 adjacency,
+      class (K,) str, certificate (K,) str, hessian_eigenvalues (K,2N),
+      gradient_max (K,), ambiguous (K,) bool, parents (K,) str ("3S2L:4 2S3L:1v1"),
+      found_by (K,) str
+      variants/          the same datasets for same-certificate, higher-energy minima,
+                         plus variant (V,) int; index says which cluster each belongs to.
+Writes go to a temporary file in the same folder, renamed into place at the end.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import os
+import tempfile
+
+import h5py
+import numpy as np
+
+from landscape import __version__
+from landscape.cluster import Catalog, Cluster, CompositionEntry, STAT_KEYS
+from landscape.composition import composition_name, parse_composition
+from landscape.contacts import CONTACT_RULE
+from landscape.errors import InputError
+from landscape.labels import CANONICAL_GEOMETRY_RULE
+from landscape.potential import Potential
+
+FORMAT = "bubble-clusters catalogue"
+FORMAT_VERSION = 1
+INDEX_RULE = "1, 2, ... by ascending U/N (rounded to 1e-9), ties by certificate"
+_STR = h5py.string_dtype()
+
+
+def _write_minima(group: h5py.Group, minima: list[Cluster], n: int):
+    K = len(minima)
+    group["index"] = np.array([c.index for c in minima], dtype=np.int64)
+    group["positions"] = np.array([c.positions for c in minima]).reshape(K, n, 2)
+    group["species"] = np.array([c.species for c in minima], dtype=np.int8).reshape(K, n)
+    group["energy"] = np.array([c.energy for c in minima], dtype=float)
+    group["energy_per_bubble"] = np.array([c.energy_per_bubble for c in minima], dtype=float)
+    group["n_contacts"] = np.array([c.n_contacts for c in minima], dtype=np.int64)
+    group["contacts"] = np.array([c.adjacency for c in minima], dtype=np.uint8).reshape(K, n, n)
+    group.create_dataset("class", data=[c.contact_class for c in minima], dtype=_STR)
+    group.create_dataset("certificate", data=[c.certificate for c in minima], dtype=_STR)
+    group["hessian_eigenvalues"] = np.array([c.eigenvalues for c in minima]).reshape(K, 2 * n)
+    group["gradient_max"] = np.array([c.gradient_max for c in minima], dtype=float)
+    group["ambiguous"] = np.array([c.ambiguous for c in minima], dtype=bool)
+    group.create_dataset("parents", data=[" ".join(c.parents) for c in minima], dtype=_STR)
+    group.create_dataset("found_by", data=[c.found_by for c in minima], dtype=_STR)
+    group["variant"] = np.array([c.variant for c in minima], dtype=np.int64)
+
+
+def _read_minima(group: h5py.Group) -> list[Cluster]:
+    d = {k: group[k][()] for k in group if isinstance(group[k], h5py.Dataset)}
+    out = []
+    for k in range(d["index"].shape[0]):
+        parents = d["parents"][k].decode() if isinstance(d["parents"][k], bytes) else d["parents"][k]
+        out.append(Cluster(
+            positions=d["positions"][k].astype(float), species=d["species"][k].astype(np.int64),
+            energy=float(d["energy"][k]), certificate=_text(d["certificate"][k]),
+            adjacency=d["contacts"][k].astype(bool), n_contacts=int(d["n_contacts"][k]),
+            contact_class=_text(d["class"][k]), eigenvalues=d["hessian_eigenvalues"][k].astype(float),
+            gradient_max=float(d["gradient_max"][k]), ambiguous=bool(d["ambiguous"][k]),
+            parents=parents.split() if parents else [], found_by=_text(d["found_by"][k]),
+            index=int(d["index"][k]), variant=int(d["variant"][k])))
+    return out
+
+
+def _text(value) -> str:
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+def write_catalog(catalog: Catalog, path: str) -> None:
+    """Write atomically: temporary file in the target folder, then rename."""
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(suffix=".h5.tmp", dir=folder)
+    os.close(fd)
+    try:
+        with h5py.File(tmp, "w") as f:
+            p = catalog.potential
+            a = f.attrs
+            a["format"] = FORMAT
+            a["format_version"] = FORMAT_VERSION
+            a["package_version"] = __version__
+            a["created"] = catalog.meta.get("created") or _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+            a["potential_m"], a["potential_n"] = p.m, p.n
+            a["mixing"], a["ratio"], a["cutoff"] = p.mixing, p.ratio, p.cutoff
+            a["sigma_S"], a["sigma_L"] = p.diameters
+            a["well_width"] = p.well_width()
+            a["contact_rule"] = CONTACT_RULE
+            a["canonical_geometry_rule"] = CANONICAL_GEOMETRY_RULE
+            a["index_rule"] = INDEX_RULE
+            a["species_codes"] = "0 = S (small), 1 = L (large)"
+            a["units"] = "energy eps_LL, length sigma_LL (sigma_L = 1), mass 1, k_B = 1"
+            for key, value in catalog.settings.items():
+                a[f"growth_{key}"] = value
+            a["nmax"] = catalog.nmax
+            for entry in sorted(catalog.entries.values(), key=lambda e: (e.n, -e.n_s)):
+                g = f.create_group(f"N{entry.n}/{entry.name}")
+                counts = entry.class_counts()
+                g.attrs.update({"n": entry.n, "n_S": entry.n_s, "n_L": entry.n_l,
+                                "n_clusters": len(entry.clusters), "n_variants": len(entry.variants),
+                                **{f"n_{k}": v for k, v in counts.items()},
+                                **{f"stats_{k}": int(entry.stats.get(k, 0)) for k in STAT_KEYS}})
+                _write_minima(g, entry.clusters, entry.n)
+                _write_minima(g.create_group("variants"), entry.variants, entry.n)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+
+
+def read_catalog(path: str) -> Catalog:
+    """Read a catalogue; InputError if the file is missing, not a catalogue, or damaged."""
+    if not os.path.isfile(path):
+        raise InputError(f"no such catalogue file: {path}")
+    try:
+        with h5py.File(path, "r") as f:
+            a = f.attrs
+            if _text(a.get("format", "")) != FORMAT:
+                raise InputError(f"{path} is an HDF5 file but not a bubble-cluster catalogue")
+            cutoff = float(a["cutoff"])
+            potential = Potential(float(a["potential_m"]), float(a["potential_n"]), _text(a["mixing"]),
+                                  float(a["ratio"]), math.inf if math.isinf(cutoff) else cutoff)
+            settings = {k[len("growth_"):]: _plain(v) for k, v in a.items() if k.startswith("growth_")}
+            catalog = Catalog(potential, settings, meta={"created": _text(a["created"]),
+                                                         "package_version": _text(a["package_version"])})
+            for level in f.values():
+                for name, g in level.items():
+                    n_s, n_l = parse_composition(name)
+                    stats = {k: int(g.attrs[f"stats_{k}"]) for k in STAT_KEYS if f"stats_{k}" in g.attrs}
+                    entry = CompositionEntry(n_s, n_l, _read_minima(g), _read_minima(g["variants"]), stats)
+                    catalog.entries[(n_s, n_l)] = entry
+            return catalog
+    except InputError:
+        raise
+    except (OSError, KeyError, ValueError) as exc:
+        raise InputError(f"{path} is not a readable catalogue ({type(exc).__name__}: {exc})") from None
+
+
+def _plain(v):
+    if isinstance(v, (np.integer,)):
+        return int(v)
+    if isinstance(v, (np.floating,)):
+        return float(v)
+    if isinstance(v, bytes):
+        return v.decode()
+    return v
+
+
+def default_path(potential: Potential, folder: str = "catalogs") -> str:
+    return os.path.join(folder, potential.name() + ".h5")
+
+
+__all__ = ["read_catalog", "write_catalog", "default_path", "composition_name"]

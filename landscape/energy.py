@@ -1,0 +1,82 @@
+"""Total energy U and its gradient: numba kernels over flat coordinates.
+
+Conventions for every kernel here and in hessian.py / minimize.py:
+    x        shape (2N,), float64: (x_0, y_0, x_1, y_1, ...), in sigma_LL
+    species  shape (N,), int64: 0 = S, 1 = L
+    sigma, eps, r_cut  shape (2, 2): the species-pair tables of Potential.tables()
+    m, n     exponents of V(r) (floats)
+Pairs at r >= r_cut contribute nothing (truncated, unshifted potential).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def lj_coefficients(m, n):
+    """(A, B) with V = eps [A (s/r)^m - B (s/r)^n]."""
+    return 2.0 ** (m / 6.0) * n / (m - n), 2.0 ** (n / 6.0) * m / (m - n)
+
+
+@njit(cache=True)
+def pair_terms(r, sig, eps, m, n, A, B):
+    """V(r), dV/dr and d2V/dr2 of one pair (no cutoff test)."""
+    q = sig / r
+    qm = q**m
+    qn = q**n
+    v = eps * (A * qm - B * qn)
+    dv = eps * (-m * A * qm + n * B * qn) / r
+    d2v = eps * (m * (m + 1.0) * A * qm - n * (n + 1.0) * B * qn) / (r * r)
+    return v, dv, d2v
+
+
+@njit(cache=True)
+def energy(x, species, sigma, eps, r_cut, m, n):
+    """U(x), a float."""
+    A, B = lj_coefficients(m, n)
+    N = species.shape[0]
+    u = 0.0
+    for i in range(N):
+        for j in range(i + 1, N):
+            a, b = species[i], species[j]
+            dx = x[2 * i] - x[2 * j]
+            dy = x[2 * i + 1] - x[2 * j + 1]
+            r = np.sqrt(dx * dx + dy * dy)
+            if r < r_cut[a, b]:
+                q = sigma[a, b] / r
+                u += eps[a, b] * (A * q**m - B * q**n)
+    return u
+
+
+@njit(cache=True)
+def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
+    """U(x); writes dU/dx into g, shape (2N,)."""
+    A, B = lj_coefficients(m, n)
+    N = species.shape[0]
+    u = 0.0
+    g[:] = 0.0
+    for i in range(N):
+        for j in range(i + 1, N):
+            a, b = species[i], species[j]
+            dx = x[2 * i] - x[2 * j]
+            dy = x[2 * i + 1] - x[2 * j + 1]
+            r = np.sqrt(dx * dx + dy * dy)
+            if r < r_cut[a, b]:
+                q = sigma[a, b] / r
+                qm = q**m
+                qn = q**n
+                u += eps[a, b] * (A * qm - B * qn)
+                f = eps[a, b] * (-m * A * qm + n * B * qn) / (r * r)  # (dV/dr) / r
+                g[2 * i] += f * dx
+                g[2 * i + 1] += f * dy
+                g[2 * j] -= f * dx
+                g[2 * j + 1] -= f * dy
+    return u
+
+
+def gradient(x, species, sigma, eps, r_cut, m, n):
+    """dU/dx as a new array, shape (2N,)."""
+    g = np.empty_like(x)
+    energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+    return g

@@ -1,0 +1,229 @@
+"""Tight energy minimisation: L-BFGS with a capped, backtracking line search,
+then Newton polish on the analytic Hessian.  Conventions as in energy.py.
+
+Why two stages: L-BFGS is robust far from a minimum, but its Armijo test loses
+meaning once energy changes reach round-off (|grad| ~ 1e-7); Newton steps on
+the exact Hessian, with the three trivial (rigid-body) modes projected out,
+then take max|grad| from ~1e-6 to ~1e-13 in two or three steps.
+
+The truncated potential jumps at r_cut.  A line search refuses a step that
+pulls a pair outward across r_cut (the energy jumps up), so the minimiser can
+stall on that step with a clearly non-zero gradient: the returned status then
+says STALLED, and the gradient test of stability.py rejects the point.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from landscape.energy import energy_gradient
+from landscape.hessian import hessian
+
+CONVERGED, MAX_ITERATIONS, STALLED = 0, 1, 2
+STATUS_NAMES = ("converged", "max_iterations", "stalled")
+
+
+@njit(cache=True)
+def _max_abs(v):
+    out = 0.0
+    for k in range(v.shape[0]):
+        a = abs(v[k])
+        if a > out:
+            out = a
+    return out
+
+
+@njit(cache=True)
+def biggest_step(d):
+    """Largest single-bubble displacement in a step d, shape (2N,)."""
+    biggest = 0.0
+    for i in range(d.shape[0] // 2):
+        step = np.sqrt(d[2 * i] ** 2 + d[2 * i + 1] ** 2)
+        if step > biggest:
+            biggest = step
+    return biggest
+
+
+@njit(cache=True)
+def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
+    """L-BFGS (memory 8) until max|grad| < gtol.
+
+    max_step caps the largest single-bubble displacement of a step (sigma_LL).
+    Returns (x, U, max|grad|, iterations, status).
+    """
+    M = 8
+    D = x0.shape[0]
+    S = np.zeros((M, D))
+    Y = np.zeros((M, D))
+    rho = np.zeros(M)
+    alpha_k = np.zeros(M)
+    x = x0.copy()
+    g = np.empty(D)
+    xn = np.empty(D)
+    gn = np.empty(D)
+    d = np.empty(D)
+    u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+    stored = 0
+    head = 0
+    gamma = 1.0
+    status = MAX_ITERATIONS
+    it = 0
+    escapes = 0
+    max_escapes = 20
+    while it < max_iter:
+        if _max_abs(g) < gtol:
+            status = CONVERGED
+            break
+        # two-loop recursion: d = -H_k g
+        d[:] = -g
+        for k in range(stored):
+            idx = (head - 1 - k) % M
+            alpha_k[idx] = rho[idx] * np.dot(S[idx], d)
+            d -= alpha_k[idx] * Y[idx]
+        d *= gamma
+        for k in range(stored - 1, -1, -1):
+            idx = (head - 1 - k) % M
+            beta = rho[idx] * np.dot(Y[idx], d)
+            d += (alpha_k[idx] - beta) * S[idx]
+        slope = np.dot(g, d)
+        if slope >= 0.0 or _max_abs(g) > 1e3:
+            # Not a descent direction, or deep overlap where curvature pairs
+            # span tens of decades and poison the memory: plain capped descent.
+            d[:] = -g
+            slope = np.dot(g, d)
+            stored = 0
+            gamma = 1.0
+        biggest = biggest_step(d)
+        if biggest > max_step:
+            d *= max_step / biggest
+            slope *= max_step / biggest
+        step_length = 1.0
+        accepted = False
+        while step_length > 1e-12:
+            xn[:] = x + step_length * d
+            un = energy_gradient(xn, species, sigma, eps, r_cut, m, n, gn)
+            if un <= u + 1e-4 * step_length * slope:
+                accepted = True
+                break
+            step_length *= 0.5
+        if not accepted:
+            # Most often a pair sitting on r_cut that the gradient pulls outward:
+            # the energy step refuses every step.  Step across it anyway (a tiny
+            # fixed displacement) and carry on from the other side; a point that
+            # keeps bouncing between the two sides is no minimum and stays STALLED.
+            update_memory = False  # a secant pair across the step means nothing
+            escapes += 1
+            if escapes > max_escapes:
+                status = STALLED
+                break
+            xn[:] = x + (1e-9 / biggest_step(d)) * d
+            un = energy_gradient(xn, species, sigma, eps, r_cut, m, n, gn)
+            stored = 0
+            gamma = 1.0
+        else:
+            update_memory = True
+        sy = 0.0
+        yy = 0.0
+        for k in range(D):
+            S[head, k] = xn[k] - x[k]
+            Y[head, k] = gn[k] - g[k]
+            sy += S[head, k] * Y[head, k]
+            yy += Y[head, k] * Y[head, k]
+        if update_memory and sy > 1e-20 and yy > 0.0:
+            rho[head] = 1.0 / sy
+            gamma = sy / yy
+            head = (head + 1) % M
+            if stored < M:
+                stored += 1
+        x[:] = xn
+        g[:] = gn
+        u = un
+        it += 1
+    return x, u, _max_abs(g), it, status
+
+
+@njit(cache=True)
+def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
+    """Modified Newton on the exact Hessian: step -sum_k (v_k.g)/|lambda_k| v_k over
+    the non-trivial modes (|lambda| > 1e-10 lambda_max; the rigid-body modes are
+    left out), capped at max_step, with a backtracking search that accepts a
+    lower energy or, once energy changes are round-off, a lower max|grad|.
+    Using |lambda| keeps every step downhill, so a soft valley is followed to
+    its end and a saddle is left along its negative mode.
+    Returns (x, U, max|grad|, iterations, status)."""
+    D = x0.shape[0]
+    x = x0.copy()
+    g = np.empty(D)
+    gn = np.empty(D)
+    xn = np.empty(D)
+    u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+    gmax = _max_abs(g)
+    it = 0
+    status = MAX_ITERATIONS
+    while it < max_iter:
+        if gmax < gtol:
+            status = CONVERGED
+            break
+        H = hessian(x, species, sigma, eps, r_cut, m, n)
+        w, V = np.linalg.eigh(H)
+        lam_max = max(abs(w[0]), abs(w[-1]))
+        p = np.zeros(D)
+        for k in range(D):
+            if abs(w[k]) > 1e-10 * lam_max:
+                p -= (np.dot(V[:, k], g) / abs(w[k])) * V[:, k]
+        biggest = biggest_step(p)
+        if biggest > max_step:
+            p *= max_step / biggest
+        slope = np.dot(g, p)
+        round_off = 1e-12 * max(1.0, abs(u))
+        step_length = 1.0
+        accepted = False
+        gnmax = gmax
+        un = u
+        for _ in range(40):
+            xn[:] = x + step_length * p
+            un = energy_gradient(xn, species, sigma, eps, r_cut, m, n, gn)
+            gnmax = _max_abs(gn)
+            if un < u + 1e-4 * step_length * slope or (gnmax < gmax and un <= u + round_off):
+                accepted = True
+                break
+            step_length *= 0.5
+        it += 1
+        if not accepted:
+            status = STALLED
+            break
+        x[:] = xn
+        g[:] = gn
+        u = un
+        gmax = gnmax
+    if gmax < gtol:
+        status = CONVERGED
+    return x, u, gmax, it, status
+
+
+@njit(cache=True)
+def minimize(x0, species, sigma, eps, r_cut, m, n, gtol=1e-10, max_iter=5000, max_step=0.1):
+    """L-BFGS to max|grad| < 1e-6 (or gtol if looser), then modified Newton to
+    gtol; if Newton stalls (an energy step at r_cut in its way), L-BFGS takes
+    over again, up to three rounds.  Returns (x, U, max|grad|, iterations, status)."""
+    coarse = max(gtol, 1e-6)
+    x = x0
+    total = 0
+    u = 0.0
+    gmax = np.inf
+    status = STALLED
+    for attempt in range(3):
+        # after a stalled Newton round, L-BFGS must walk the soft valley itself
+        tol = coarse
+        x, u, gmax, it, status = lbfgs(x, species, sigma, eps, r_cut, m, n, tol, max_iter, max_step)
+        total += it
+        if status == MAX_ITERATIONS:
+            break
+        if gmax < gtol:
+            status = CONVERGED
+            break
+        x, u, gmax, it, status = newton_polish(x, species, sigma, eps, r_cut, m, n, gtol, 100, max_step)
+        total += it
+        if status == CONVERGED:
+            break
+    return x, u, gmax, total, status
