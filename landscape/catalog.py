@@ -114,6 +114,9 @@ def write_catalog(catalog: Catalog, path: str) -> None:
                                 **{f"stats_{k}": int(entry.stats.get(k, 0)) for k in STAT_KEYS}})
                 _write_minima(g, entry.clusters, entry.n)
                 _write_minima(g.create_group("variants"), entry.variants, entry.n)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a catalogue is meant to be shared
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):

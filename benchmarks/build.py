@@ -1,0 +1,57 @@
+"""Time a full N <= 7, all-composition catalogue build, cold (empty numba cache) and warm.
+
+    python benchmarks/build.py [--potential 12,6] [--mixing jkr] [--workers K]
+
+Prints wall time, minimisations and candidates per second, and peak memory.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+from landscape.catalog import read_catalog
+
+
+def run_build(potential: str, mixing: str, workers: int, out: str, cache: str) -> tuple[float, int]:
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+    cmd = [sys.executable, "-m", "landscape.cli", "build", "--potential", potential, "--mixing", mixing,
+           "--workers", str(workers), "--out", out, "--quiet"]
+    if os.path.exists(out):
+        os.remove(out)
+    start = time.perf_counter()
+    subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL)
+    wall = time.perf_counter() - start
+    peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    return wall, peak_kb
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--potential", default="12,6")
+    ap.add_argument("--mixing", default="jkr")
+    ap.add_argument("--workers", type=int, default=os.cpu_count())
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "bench.h5")
+        cache = os.path.join(tmp, "numba-cache")
+        rows = []
+        for label in ("cold (compiling)", "warm", "warm"):
+            wall, peak = run_build(args.potential, args.mixing, args.workers, out, cache)
+            catalog = read_catalog(out)
+            mins = sum(e.stats["minimisations"] for e in catalog.entries.values())
+            cands = sum(e.stats["candidates"] for e in catalog.entries.values())
+            rows.append((label, wall, mins, mins / wall, cands / wall, peak / 1024))
+    print(f"# full build N <= 7, all compositions, LJ({args.potential}) {args.mixing}, "
+          f"{args.workers} workers, {os.cpu_count()} cores; wall time includes interpreter start")
+    print(f"{'run':<18} {'wall s':>8} {'minimisations':>14} {'min/s':>9} {'cand/s':>9} {'peak MiB':>9}")
+    for label, wall, mins, mps, cps, mem in rows:
+        print(f"{label:<18} {wall:8.2f} {mins:14d} {mps:9.0f} {cps:9.0f} {mem:9.0f}")
+
+
+if __name__ == "__main__":
+    main()

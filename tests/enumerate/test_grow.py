@@ -1,0 +1,94 @@
+"""Counts computed by the engine, asserted against the paper (Zhang et al.; ../shared/SPEC.md)."""
+import numpy as np
+import pytest
+
+from enumerate.grow import grow, needed_compositions
+from landscape.potential import Potential
+
+
+def counts(catalog, key):
+    e = catalog.entries[key]
+    return len(e.clusters), e.class_counts()
+
+
+@pytest.mark.parametrize("fixture", ["catalog_12_6", "catalog_30_50"])
+def test_n4_seven_isostatic_clusters(fixture, request):
+    catalog = request.getfixturevalue(fixture)
+    got = {key: counts(catalog, key) for key in [(3, 1), (2, 2), (1, 3)]}
+    assert [got[k][0] for k in [(3, 1), (2, 2), (1, 3)]] == [2, 3, 2]
+    assert all(c["isostatic"] == total for total, c in got.values())
+    assert all(c.n_contacts == 5 for k in got for c in catalog.entries[k].clusters)
+
+
+@pytest.mark.parametrize("fixture", ["catalog_12_6", "catalog_30_50"])
+def test_n5_twelve_isostatic_clusters(fixture, request):
+    catalog = request.getfixturevalue(fixture)
+    totals = [counts(catalog, k) for k in [(3, 2), (2, 3)]]
+    assert sum(t for t, _ in totals) == 12
+    assert all(c["isostatic"] == t for t, c in totals)
+    assert all(c.n_contacts == 7 for k in [(3, 2), (2, 3)] for c in catalog.entries[k].clusters)
+
+
+def test_3s3l_12_6_has_24_with_two_hyperstatic(catalog_12_6):
+    total, classes = counts(catalog_12_6, (3, 3))
+    assert total == 24
+    assert classes == {"isostatic": 22, "hyperstatic": 2, "hypostatic": 0}
+    hyper = [c for c in catalog_12_6.entries[(3, 3)].clusters if c.contact_class == "hyperstatic"]
+    assert all(c.n_contacts == 10 for c in hyper)
+
+
+def test_3s3l_30_50_has_28_sharing_22_graphs_with_12_6(catalog_12_6, catalog_30_50):
+    total, _ = counts(catalog_30_50, (3, 3))
+    assert total == 28
+    long_range = {c.certificate for c in catalog_12_6.entries[(3, 3)].clusters}
+    short_range = {c.certificate for c in catalog_30_50.entries[(3, 3)].clusters}
+    assert len(long_range & short_range) == 22
+    # the two hyperstatic (12,6) clusters are the ones that open up
+    hyper = {c.certificate for c in catalog_12_6.entries[(3, 3)].clusters if c.contact_class == "hyperstatic"}
+    assert not hyper & short_range
+
+
+def test_every_cluster_is_a_tight_minimum_with_connected_contacts(catalog_12_6):
+    from landscape.contacts import is_connected
+    for entry in catalog_12_6.entries.values():
+        for c in entry.clusters:
+            assert c.gradient_max < 1e-10
+            assert is_connected(c.adjacency)
+            rel = np.sort(np.abs(c.eigenvalues)) / np.abs(c.eigenvalues).max()
+            assert rel[2] < 1e-8 < rel[3]
+
+
+def test_index_follows_energy_per_bubble(catalog_12_6):
+    clusters = catalog_12_6.entries[(3, 3)].clusters
+    assert [c.index for c in clusters] == list(range(1, 25))
+    e = [c.energy_per_bubble for c in clusters]
+    assert e == sorted(e)
+
+
+def test_parents_are_recorded(catalog_12_6):
+    for c in catalog_12_6.entries[(3, 3)].clusters:
+        assert c.parents and all(p.split(":")[0] in ("2S3L", "3S2L") for p in c.parents)
+
+
+def test_worker_count_does_not_change_result():
+    pot = Potential(15, 8)
+    one = grow(pot, nmax=5, workers=1)
+    two = grow(pot, nmax=5, workers=2)
+    for key, entry in one.entries.items():
+        other = two.entries[key]
+        assert [c.certificate for c in entry.clusters] == [c.certificate for c in other.clusters]
+        assert np.array_equal([c.energy for c in entry.clusters], [c.energy for c in other.clusters])
+        assert entry.stats == other.stats
+
+
+def test_requested_compositions_bring_their_ancestors():
+    plan = needed_compositions(6, [(3, 3)])
+    assert plan[6] == [(3, 3)]
+    assert plan[5] == [(3, 2), (2, 3)]
+    assert plan[2] == [(2, 0), (1, 1), (0, 2)]
+
+
+def test_monodisperse_and_other_ratio_work():
+    catalog = grow(Potential(12, 6, "jkr", ratio=1.2), nmax=5, compositions=[(0, 5), (2, 3)], workers=1)
+    assert len(catalog.entries[(0, 5)].clusters) == 1   # the only rigid 5-disk packing of triangles
+    assert len(catalog.entries[(2, 3)].clusters) >= 1

@@ -1,0 +1,122 @@
+"""The clusters command line: happy paths and one-line errors with exit status 2."""
+import json
+import os
+import subprocess
+import sys
+
+import h5py
+import pytest
+
+from landscape.cli import main
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SHIPPED_12_6 = os.path.join(ROOT, "catalogs", "lj12-6_jkr.h5")
+SHIPPED_30_50 = os.path.join(ROOT, "catalogs", "lj30-50_jkr.h5")
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def counts_rows(text):
+    rows = {}
+    for line in text.splitlines():
+        parts = line.split()
+        if len(parts) == 7 and parts[0].isdigit():
+            rows[parts[1]] = [int(v) for v in parts[2:]]
+    return rows
+
+
+def test_counts_show_paper_numbers(capsys):
+    code, out, _ = run(capsys, "counts", SHIPPED_12_6)
+    rows = counts_rows(out)
+    assert code == 0
+    assert [rows[c][0] for c in ("3S1L", "2S2L", "1S3L")] == [2, 3, 2]
+    assert rows["3S2L"][0] + rows["2S3L"][0] == 12
+    assert rows["3S3L"][:4] == [24, 22, 2, 0]
+    code, out, _ = run(capsys, "counts", SHIPPED_30_50)
+    assert counts_rows(out)["3S3L"][0] == 28
+
+
+def test_query_json(capsys):
+    code, out, _ = run(capsys, "query", SHIPPED_12_6, "--composition", "3S3L", "--format", "json")
+    records = json.loads(out)
+    assert code == 0 and len(records) == 24
+    first = records[0]
+    assert set(first) == {"n", "composition", "index", "energy_per_bubble", "n_contacts", "class",
+                          "certificate", "positions", "species"}
+    assert first["species"] == ["S", "S", "S", "L", "L", "L"] and len(first["positions"]) == 6
+    assert [r["index"] for r in records] == list(range(1, 25))
+
+
+def test_query_filters_table_and_csv(capsys):
+    code, out, _ = run(capsys, "query", SHIPPED_12_6, "--n", "6", "--class", "hyperstatic")
+    assert code == 0 and out.count("hyperstatic") == 2 + 1 + 1 + 2   # 4S2L, 3S3L, 2S4L, 1S5L
+    code, out, _ = run(capsys, "query", SHIPPED_12_6, "--composition", "3S1L", "--format", "csv")
+    lines = out.strip().splitlines()
+    assert lines[0].startswith("n,composition,index") and len(lines) == 3
+
+
+def test_build_small_catalogue_and_extend(capsys, tmp_path):
+    out_path = tmp_path / "c.h5"
+    code, out, _ = run(capsys, "build", "--nmax", "4", "--out", str(out_path), "--workers", "1", "--quiet")
+    assert code == 0 and out_path.exists() and "2S2L" in out
+    code, out, _ = run(capsys, "build", "--nmax", "5", "--out", str(out_path), "--workers", "1", "--quiet")
+    assert code == 0 and "reused 12 compositions" in out
+    assert counts_rows(out)["3S2L"][0] == 6
+
+
+BAD = [
+    (["build", "--potential", "6,6"], "exponents must differ"),
+    (["build", "--potential=-12,6"], "positive"),
+    (["build", "--potential", "12"], "m,n"),
+    (["build", "--ratio", "0"], "ratio"),
+    (["build", "--ratio", "-1.4"], "ratio"),
+    (["build", "--mixing", "magic"], "unknown mixing rule"),
+    (["build", "--compositions", "3X3L"], "malformed composition"),
+    (["build", "--nmax", "1"], "--nmax"),
+    (["build", "--nmax", "40"], "--nmax"),
+    (["build", "--compositions", "4S4L", "--nmax", "6"], "N = 8 > --nmax 6"),
+    (["build", "--cutoff", "abc"], "cutoff"),
+    (["build", "--workers", "0"], "--workers"),
+    (["query", SHIPPED_12_6, "--n", "12"], "N = 12 is not in"),
+    (["query", SHIPPED_12_6, "--composition", "33"], "malformed composition"),
+    (["query", SHIPPED_12_6, "--class", "wobbly"], "--class"),
+    (["counts", "/nonexistent/file.h5"], "no such catalogue"),
+    (["frobnicate"], "invalid choice"),
+]
+
+
+@pytest.mark.parametrize("argv,message", BAD)
+def test_bad_input_one_line_exit_2(capsys, tmp_path, argv, message):
+    argv = [a for a in argv]
+    if argv[0] == "build":
+        argv += ["--out", str(tmp_path / "never.h5"), "--quiet"]
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and message in err
+    assert "Traceback" not in err
+    assert not (tmp_path / "never.h5").exists()
+
+
+def test_files_that_are_not_catalogues_are_refused_and_left_alone(capsys, tmp_path):
+    plain = tmp_path / "plain.h5"
+    with h5py.File(plain, "w") as f:
+        f["x"] = 1
+    before = plain.read_bytes()
+    truncated = tmp_path / "truncated.h5"
+    truncated.write_bytes(open(SHIPPED_12_6, "rb").read()[:5000])
+    for argv in (["counts", str(plain)], ["query", str(truncated)],
+                 ["build", "--nmax", "3", "--out", str(plain), "--quiet"]):
+        code, _, err = run(capsys, *argv)
+        assert code == 2 and len(err.strip().splitlines()) == 1
+    assert plain.read_bytes() == before
+
+
+def test_console_script_exit_status(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "landscape.cli", "build", "--potential", "5,5",
+                             "--out", str(tmp_path / "x.h5")], capture_output=True, text=True)
+    assert result.returncode == 2
+    assert result.stderr.strip() == "clusters: error: exponents must differ (m = n = 5 is not a valid potential)"
