@@ -20,12 +20,11 @@ import multiprocessing
 import numpy as np
 
 from enumerate.sites import contact_sites, overlaps
-from landscape.cluster import Catalog, Cluster, CompositionEntry, empty_stats
+from landscape.cluster import Catalog, Cluster, CompositionEntry, empty_stats, index_minima
 from landscape.composition import compositions_of, species_array
-from landscape.labels import canonical_form
-from landscape.minimize import minimize
+from landscape.classify import relax
 from landscape.potential import Potential
-from landscape.stability import GRADIENT_TOL, ZERO_TOL, STABLE, assess
+from landscape.stability import GRADIENT_TOL, ZERO_TOL
 
 
 @dataclass(frozen=True)
@@ -48,18 +47,8 @@ class GrowthSettings:
 # ---------------------------------------------------------------- one minimum
 
 def _relax(x0: np.ndarray, species: np.ndarray, potential: Potential, settings: GrowthSettings):
-    """Minimise and judge one configuration.  Returns (verdict, Cluster or None)."""
-    x, u, gmax, _, _ = minimize(x0, species, *potential.tables(), settings.gradient_tol,
-                                settings.max_iterations, settings.max_step)
-    report = assess(x, species, potential, gmax, settings.gradient_tol, settings.zero_tol)
-    if report.verdict != STABLE:
-        return report.verdict, None
-    N = species.shape[0]
-    label, order, canonical = canonical_form(x.reshape(N, 2), species, report.adjacency)
-    adjacency = report.adjacency[np.ix_(order, order)]
-    cluster = Cluster(canonical, species[order].copy(), float(u), label, adjacency, report.n_contacts,
-                      report.contact_class, report.eigenvalues, float(gmax), report.ambiguous)
-    return STABLE, cluster
+    return relax(x0, species, potential, settings.gradient_tol, settings.zero_tol,
+                 settings.max_iterations, settings.max_step)
 
 
 def _grow_task(task):
@@ -120,17 +109,8 @@ class _Merger:
         known.append((cluster, fp))
 
     def entry(self, n_s: int, n_l: int, stats: dict) -> CompositionEntry:
-        """Index clusters by ascending U/N (ties by certificate); lowest variant represents."""
-        groups = []
-        for label, minima in self.by_label.items():
-            ordered = sorted((c for c, _ in minima), key=lambda c: c.energy)
-            groups.append(ordered)
-        groups.sort(key=lambda g: (round(g[0].energy_per_bubble, 9), g[0].certificate))
         entry = CompositionEntry(n_s, n_l, stats=stats)
-        for index, group in enumerate(groups, start=1):
-            for v, cluster in enumerate(group):
-                cluster.index, cluster.variant = index, v
-                (entry.clusters if v == 0 else entry.variants).append(cluster)
+        entry.clusters, entry.variants = index_minima([c for known in self.by_label.values() for c, _ in known])
         return entry
 
 

@@ -14,11 +14,17 @@ Layout (documented in README.md):
       found_by (K,) str
       variants/          the same datasets for same-certificate, higher-energy minima,
                          plus variant (V,) int; index says which cluster each belongs to.
+      samples/NAME       attrs protocol, parameters (JSON), seed, runs, n_classified,
+                         n_unstable, n_fragmented, n_unknown, created; datasets index,
+                         count, probability, stderr (K,), unknown_positions (U,N,2),
+                         unknown_certificates (U,)
+      attrs complete_*   results of the basin-hopping completeness check
 Writes go to a temporary file in the same folder, renamed into place at the end.
 """
 from __future__ import annotations
 
 import datetime as _dt
+import json
 import math
 import os
 import tempfile
@@ -27,7 +33,7 @@ import h5py
 import numpy as np
 
 from landscape import __version__
-from landscape.cluster import Catalog, Cluster, CompositionEntry, STAT_KEYS
+from landscape.cluster import Catalog, Cluster, CompositionEntry, Sample, STAT_KEYS
 from landscape.composition import composition_name, parse_composition
 from landscape.contacts import CONTACT_RULE
 from landscape.errors import InputError
@@ -75,6 +81,32 @@ def _read_minima(group: h5py.Group) -> list[Cluster]:
     return out
 
 
+def _write_sample(group: h5py.Group, sample: Sample, n: int):
+    a = group.attrs
+    a["protocol"], a["seed"], a["runs"] = sample.protocol, sample.seed, sample.runs
+    a["parameters"] = json.dumps(sample.parameters, sort_keys=True)
+    a["n_classified"], a["n_unstable"] = sample.classified, sample.n_unstable
+    a["n_fragmented"], a["n_unknown"] = sample.n_fragmented, sample.n_unknown
+    a["created"] = sample.created
+    group["index"] = np.arange(1, sample.counts.shape[0] + 1)
+    group["count"] = sample.counts.astype(np.int64)
+    group["probability"] = sample.probability
+    group["stderr"] = sample.stderr
+    unknown = sample.unknown_positions if sample.unknown_positions is not None else np.zeros((0, n, 2))
+    group["unknown_positions"] = unknown
+    group.create_dataset("unknown_certificates", data=list(sample.unknown_certificates), dtype=_STR)
+
+
+def _read_sample(name: str, group: h5py.Group) -> Sample:
+    a = group.attrs
+    return Sample(name=name, protocol=_text(a["protocol"]), parameters=json.loads(_text(a["parameters"])),
+                  seed=int(a["seed"]), runs=int(a["runs"]), counts=group["count"][()],
+                  n_unstable=int(a["n_unstable"]), n_fragmented=int(a["n_fragmented"]),
+                  n_unknown=int(a["n_unknown"]), unknown_positions=group["unknown_positions"][()],
+                  unknown_certificates=[_text(c) for c in group["unknown_certificates"][()]],
+                  created=_text(a["created"]))
+
+
 def _text(value) -> str:
     return value.decode() if isinstance(value, bytes) else str(value)
 
@@ -112,8 +144,12 @@ def write_catalog(catalog: Catalog, path: str) -> None:
                                 "n_clusters": len(entry.clusters), "n_variants": len(entry.variants),
                                 **{f"n_{k}": v for k, v in counts.items()},
                                 **{f"stats_{k}": int(entry.stats.get(k, 0)) for k in STAT_KEYS}})
+                g.attrs.update({f"complete_{k}": v for k, v in entry.completeness.items()})
                 _write_minima(g, entry.clusters, entry.n)
                 _write_minima(g.create_group("variants"), entry.variants, entry.n)
+                samples = g.create_group("samples")
+                for sample in entry.samples.values():
+                    _write_sample(samples.create_group(sample.name), sample, entry.n)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a catalogue is meant to be shared
@@ -144,6 +180,10 @@ def read_catalog(path: str) -> Catalog:
                     n_s, n_l = parse_composition(name)
                     stats = {k: int(g.attrs[f"stats_{k}"]) for k in STAT_KEYS if f"stats_{k}" in g.attrs}
                     entry = CompositionEntry(n_s, n_l, _read_minima(g), _read_minima(g["variants"]), stats)
+                    entry.completeness = {k[len("complete_"):]: _plain(v) for k, v in g.attrs.items()
+                                          if k.startswith("complete_")}
+                    for name, sg in g.get("samples", {}).items():
+                        entry.samples[name] = _read_sample(name, sg)
                     catalog.entries[(n_s, n_l)] = entry
             return catalog
     except InputError:

@@ -59,12 +59,53 @@ class Cluster:
 
 
 @dataclass
+class Sample:
+    """Cluster probabilities from one sampling run of one composition.
+
+    counts shape (K,): how many runs ended in catalogue cluster index k+1
+    (variants count towards their cluster).  Runs that ended in no MS cluster
+    (unstable), in several pieces (fragmented) or in an MS cluster missing from
+    the catalogue (unknown; geometries kept in unknown_positions, shape (U, N, 2))
+    are counted apart.  probability = counts / classified, with binomial
+    standard error sqrt(p (1 - p) / classified).
+    """
+
+    name: str
+    protocol: str
+    parameters: dict
+    seed: int
+    runs: int
+    counts: np.ndarray
+    n_unstable: int = 0
+    n_fragmented: int = 0
+    n_unknown: int = 0
+    unknown_positions: np.ndarray | None = None
+    unknown_certificates: list = field(default_factory=list)
+    created: str = ""
+
+    @property
+    def classified(self) -> int:
+        return int(self.counts.sum())
+
+    @property
+    def probability(self) -> np.ndarray:
+        return self.counts / max(self.classified, 1)
+
+    @property
+    def stderr(self) -> np.ndarray:
+        p = self.probability
+        return np.sqrt(p * (1 - p) / max(self.classified, 1))
+
+
+@dataclass
 class CompositionEntry:
     n_s: int
     n_l: int
     clusters: list[Cluster] = field(default_factory=list)
     variants: list[Cluster] = field(default_factory=list)
     stats: dict = field(default_factory=empty_stats)
+    completeness: dict = field(default_factory=dict)   # results of the basin-hopping check
+    samples: dict = field(default_factory=dict)        # name -> Sample
 
     @property
     def name(self) -> str:
@@ -100,3 +141,47 @@ class Catalog:
 
     def at(self, n: int) -> list[CompositionEntry]:
         return sorted((e for e in self.entries.values() if e.n == n), key=lambda e: -e.n_s)
+
+
+def index_minima(minima: list[Cluster]) -> tuple[list[Cluster], list[Cluster]]:
+    """Group minima by certificate and number them: clusters by ascending U/N
+    (rounded to 1e-9; ties by certificate), the lowest minimum of each
+    certificate its representative (variant 0), the others variants 1, 2, ...
+    Sets index and variant in place; returns (representatives, variants)."""
+    groups: dict[str, list[Cluster]] = {}
+    for c in minima:
+        groups.setdefault(c.certificate, []).append(c)
+    ordered = [sorted(g, key=lambda c: c.energy) for g in groups.values()]
+    ordered.sort(key=lambda g: (round(g[0].energy_per_bubble, 9), g[0].certificate))
+    clusters, variants = [], []
+    for index, group in enumerate(ordered, start=1):
+        for v, c in enumerate(group):
+            c.index, c.variant = index, v
+            (clusters if v == 0 else variants).append(c)
+    return clusters, variants
+
+
+def add_minima(catalog: Catalog, key: tuple[int, int], new: list[Cluster]) -> dict[str, str]:
+    """Add minima to one composition and renumber it; parent references in the
+    compositions grown from it and the counts of its samples follow the new
+    numbering.  Returns the map old reference -> new reference."""
+    entry = catalog.entries[key]
+    old = entry.all_minima()
+    old_refs = [c.ref for c in old]
+    old_index = [c.index for c in old]
+    entry.clusters, entry.variants = index_minima(old + list(new))
+    mapping = {ref: c.ref for ref, c in zip(old_refs, old)}
+    n_s, n_l = key
+    for child_key in ((n_s + 1, n_l), (n_s, n_l + 1)):
+        child = catalog.entries.get(child_key)
+        if child is None:
+            continue
+        for c in child.all_minima():
+            c.parents = [mapping.get(p, p) for p in c.parents]
+    moved = {i: c.index for i, c in zip(old_index, old)}
+    for sample in entry.samples.values():
+        counts = np.zeros(len(entry.clusters), dtype=np.int64)
+        for i, n in enumerate(sample.counts, start=1):
+            counts[moved[i] - 1] += n
+        sample.counts = counts
+    return mapping

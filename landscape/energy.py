@@ -19,12 +19,22 @@ def lj_coefficients(m, n):
     return 2.0 ** (m / 6.0) * n / (m - n), 2.0 ** (n / 6.0) * m / (m - n)
 
 
+@njit(cache=True, inline="always")
+def powers(q, m, n):
+    """(q^m, q^n); integer exponents (the usual case) by repeated multiplication, which is
+    several times faster than the general pow()."""
+    mi = int(m)
+    ni = int(n)
+    if mi == m and ni == n:
+        return q**mi, q**ni
+    return q**m, q**n
+
+
 @njit(cache=True)
 def pair_terms(r, sig, eps, m, n, A, B):
     """V(r), dV/dr and d2V/dr2 of one pair (no cutoff test)."""
     q = sig / r
-    qm = q**m
-    qn = q**n
+    qm, qn = powers(q, m, n)
     v = eps * (A * qm - B * qn)
     dv = eps * (-m * A * qm + n * B * qn) / r
     d2v = eps * (m * (m + 1.0) * A * qm - n * (n + 1.0) * B * qn) / (r * r)
@@ -44,8 +54,8 @@ def energy(x, species, sigma, eps, r_cut, m, n):
             dy = x[2 * i + 1] - x[2 * j + 1]
             r = np.sqrt(dx * dx + dy * dy)
             if r < r_cut[a, b]:
-                q = sigma[a, b] / r
-                u += eps[a, b] * (A * q**m - B * q**n)
+                qm, qn = powers(sigma[a, b] / r, m, n)
+                u += eps[a, b] * (A * qm - B * qn)
     return u
 
 
@@ -63,15 +73,40 @@ def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
             dy = x[2 * i + 1] - x[2 * j + 1]
             r = np.sqrt(dx * dx + dy * dy)
             if r < r_cut[a, b]:
-                q = sigma[a, b] / r
-                qm = q**m
-                qn = q**n
+                qm, qn = powers(sigma[a, b] / r, m, n)
                 u += eps[a, b] * (A * qm - B * qn)
                 f = eps[a, b] * (-m * A * qm + n * B * qn) / (r * r)  # (dV/dr) / r
                 g[2 * i] += f * dx
                 g[2 * i + 1] += f * dy
                 g[2 * j] -= f * dx
                 g[2 * j + 1] -= f * dy
+    return u
+
+
+@njit(cache=True)
+def energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, pull, g):
+    """U(x) + (pull/2) sum_i |x_i - centroid|^2; writes its gradient into g.
+
+    The harmonic pull is a sampling aid only (it draws bubbles of a very
+    short-ranged potential together); pull = 0 gives plain U.
+    """
+    u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+    if pull == 0.0:
+        return u
+    N = species.shape[0]
+    cx = 0.0
+    cy = 0.0
+    for i in range(N):
+        cx += x[2 * i]
+        cy += x[2 * i + 1]
+    cx /= N
+    cy /= N
+    for i in range(N):
+        dx = x[2 * i] - cx
+        dy = x[2 * i + 1] - cy
+        u += 0.5 * pull * (dx * dx + dy * dy)
+        g[2 * i] += pull * dx
+        g[2 * i + 1] += pull * dy
     return u
 
 

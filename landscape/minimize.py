@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from landscape.energy import energy_gradient
+from landscape.energy import energy_gradient, energy_gradient_pulled
 from landscape.hessian import hessian
 
 CONVERGED, MAX_ITERATIONS, STALLED = 0, 1, 2
@@ -34,6 +34,14 @@ def _max_abs(v):
 
 
 @njit(cache=True)
+def _dot(a, b):
+    out = 0.0
+    for k in range(a.shape[0]):
+        out += a[k] * b[k]
+    return out
+
+
+@njit(cache=True)
 def biggest_step(d):
     """Largest single-bubble displacement in a step d, shape (2N,)."""
     biggest = 0.0
@@ -45,10 +53,11 @@ def biggest_step(d):
 
 
 @njit(cache=True)
-def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
+def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0.0):
     """L-BFGS (memory 8) until max|grad| < gtol.
 
-    max_step caps the largest single-bubble displacement of a step (sigma_LL).
+    max_step caps the largest single-bubble displacement of a step (sigma_LL);
+    pull > 0 adds the harmonic pull of energy.energy_gradient_pulled.
     Returns (x, U, max|grad|, iterations, status).
     """
     M = 8
@@ -62,7 +71,7 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
     xn = np.empty(D)
     gn = np.empty(D)
     d = np.empty(D)
-    u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+    u = energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, pull, g)
     stored = 0
     head = 0
     gamma = 1.0
@@ -75,33 +84,48 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
             status = CONVERGED
             break
         # two-loop recursion: d = -H_k g
-        d[:] = -g
+        # (explicit loops: no temporaries, no BLAS calls on 14-vectors)
+        for j in range(D):
+            d[j] = -g[j]
         for k in range(stored):
             idx = (head - 1 - k) % M
-            alpha_k[idx] = rho[idx] * np.dot(S[idx], d)
-            d -= alpha_k[idx] * Y[idx]
-        d *= gamma
+            a = 0.0
+            for j in range(D):
+                a += S[idx, j] * d[j]
+            a *= rho[idx]
+            alpha_k[idx] = a
+            for j in range(D):
+                d[j] -= a * Y[idx, j]
+        for j in range(D):
+            d[j] *= gamma
         for k in range(stored - 1, -1, -1):
             idx = (head - 1 - k) % M
-            beta = rho[idx] * np.dot(Y[idx], d)
-            d += (alpha_k[idx] - beta) * S[idx]
-        slope = np.dot(g, d)
+            beta = 0.0
+            for j in range(D):
+                beta += Y[idx, j] * d[j]
+            c = alpha_k[idx] - rho[idx] * beta
+            for j in range(D):
+                d[j] += c * S[idx, j]
+        slope = _dot(g, d)
         if slope >= 0.0 or _max_abs(g) > 1e3:
             # Not a descent direction, or deep overlap where curvature pairs
             # span tens of decades and poison the memory: plain capped descent.
-            d[:] = -g
-            slope = np.dot(g, d)
+            for j in range(D):
+                d[j] = -g[j]
+            slope = _dot(g, d)
             stored = 0
             gamma = 1.0
         biggest = biggest_step(d)
         if biggest > max_step:
-            d *= max_step / biggest
+            for j in range(D):
+                d[j] *= max_step / biggest
             slope *= max_step / biggest
         step_length = 1.0
         accepted = False
         while step_length > 1e-12:
-            xn[:] = x + step_length * d
-            un = energy_gradient(xn, species, sigma, eps, r_cut, m, n, gn)
+            for j in range(D):
+                xn[j] = x[j] + step_length * d[j]
+            un = energy_gradient_pulled(xn, species, sigma, eps, r_cut, m, n, pull, gn)
             if un <= u + 1e-4 * step_length * slope:
                 accepted = True
                 break
@@ -116,8 +140,10 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
             if escapes > max_escapes:
                 status = STALLED
                 break
-            xn[:] = x + (1e-9 / biggest_step(d)) * d
-            un = energy_gradient(xn, species, sigma, eps, r_cut, m, n, gn)
+            tiny = 1e-9 / biggest_step(d)
+            for j in range(D):
+                xn[j] = x[j] + tiny * d[j]
+            un = energy_gradient_pulled(xn, species, sigma, eps, r_cut, m, n, pull, gn)
             stored = 0
             gamma = 1.0
         else:
@@ -135,8 +161,9 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
             head = (head + 1) % M
             if stored < M:
                 stored += 1
-        x[:] = xn
-        g[:] = gn
+        for j in range(D):
+            x[j] = xn[j]
+            g[j] = gn[j]
         u = un
         it += 1
     return x, u, _max_abs(g), it, status
@@ -156,6 +183,7 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
     g = np.empty(D)
     gn = np.empty(D)
     xn = np.empty(D)
+    p = np.empty(D)
     u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
     gmax = _max_abs(g)
     it = 0
@@ -167,21 +195,29 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
         H = hessian(x, species, sigma, eps, r_cut, m, n)
         w, V = np.linalg.eigh(H)
         lam_max = max(abs(w[0]), abs(w[-1]))
-        p = np.zeros(D)
+        for j in range(D):
+            p[j] = 0.0
         for k in range(D):
             if abs(w[k]) > 1e-10 * lam_max:
-                p -= (np.dot(V[:, k], g) / abs(w[k])) * V[:, k]
+                c = 0.0
+                for j in range(D):
+                    c += V[j, k] * g[j]
+                c /= abs(w[k])
+                for j in range(D):
+                    p[j] -= c * V[j, k]
         biggest = biggest_step(p)
         if biggest > max_step:
-            p *= max_step / biggest
-        slope = np.dot(g, p)
+            for j in range(D):
+                p[j] *= max_step / biggest
+        slope = _dot(g, p)
         round_off = 1e-12 * max(1.0, abs(u))
         step_length = 1.0
         accepted = False
         gnmax = gmax
         un = u
         for _ in range(40):
-            xn[:] = x + step_length * p
+            for j in range(D):
+                xn[j] = x[j] + step_length * p[j]
             un = energy_gradient(xn, species, sigma, eps, r_cut, m, n, gn)
             gnmax = _max_abs(gn)
             if un < u + 1e-4 * step_length * slope or (gnmax < gmax and un <= u + round_off):
@@ -227,3 +263,29 @@ def minimize(x0, species, sigma, eps, r_cut, m, n, gtol=1e-10, max_iter=5000, ma
         if status == CONVERGED:
             break
     return x, u, gmax, total, status
+
+
+@njit(cache=True)
+def quench_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull):
+    """Minimise many starting configurations, starts shape (M, 2N).
+
+    With pull > 0, first an L-BFGS descent with the harmonic pull to the
+    centroid (to max|grad| < 1e-3), then the pull is switched off and the tight
+    minimisation of `minimize` follows.
+    Returns (x (M, 2N), U (M,), max|grad| (M,), status (M,)).
+    """
+    M = starts.shape[0]
+    xs = np.empty_like(starts)
+    us = np.empty(M)
+    gs = np.empty(M)
+    st = np.empty(M, dtype=np.int64)
+    for k in range(M):
+        x = starts[k].copy()
+        if pull > 0.0:
+            x, _, _, _, _ = lbfgs(x, species, sigma, eps, r_cut, m, n, 1e-3, max_iter, max_step, pull)
+        x, u, gmax, _, status = minimize(x, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step)
+        xs[k] = x
+        us[k] = u
+        gs[k] = gmax
+        st[k] = status
+    return xs, us, gs, st
