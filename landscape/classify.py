@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from landscape.cluster import Cluster, CompositionEntry
-from landscape.contacts import contact_matrix
+from landscape.contacts import contact_matrix, is_connected
 from landscape.labels import canonical_form, certificate
 from landscape.minimize import minimize
 from landscape.potential import Potential
@@ -64,10 +64,12 @@ class Classifier:
 
     def classify(self, x: np.ndarray, u: float, gmax: float, species: np.ndarray) -> Outcome:
         """Outcome of a minimised configuration x, shape (2N,), with energy u and max|grad| gmax."""
-        if not gmax < self.gradient_tol:
-            return Outcome(UNSTABLE, energy=u, verdict="not_converged")
         N = species.shape[0]
         adjacency = contact_matrix(x.reshape(N, 2), species, self.potential)
+        if not is_connected(adjacency):
+            return Outcome(FRAGMENTED, energy=u, verdict="disconnected")
+        if not gmax < self.gradient_tol:
+            return Outcome(UNSTABLE, energy=u, verdict="not_converged")
         label = certificate(adjacency, species)
         for c in self.by_label.get(label, ()):
             if abs(c.energy - u) < self.energy_tol:

@@ -3,7 +3,13 @@
     clusters build   [--potential 12,6] [--mixing jkr] [--ratio 1.4] [--cutoff 2.5|none]
                      [--nmax 7] [--compositions all|3S3L,...] [--workers K] [--out PATH]
     clusters counts  CATALOG
-    clusters query   CATALOG [--n N] [--composition 3S3L] [--class CLASS] [--format table|json|csv]
+    clusters query   CATALOG [--n N] [--composition 3S3L] [--class CLASS] [--sample NAME]
+                     [--format table|json|csv]
+    clusters complete CATALOG [--n N] [--composition ...] [--steps K] [--chains C] [--seed S]
+    clusters sample  CATALOG --protocol quench|basin-hopping --composition 3S3L [--runs M]
+                     [--seed S] [--name NAME]
+    clusters plot    CATALOG --kind energy-probability|counts [--composition 3S3L]
+                     [--sample NAME] [--out FILE.png]
 
 Bad input: one line on stderr naming the problem, exit status 2.
 """
@@ -83,9 +89,18 @@ def cmd_build(args) -> int:
     if reuse is not None:
         for key, entry in reuse.entries.items():
             catalog.entries.setdefault(key, entry)
+    complete_rows = None
+    if args.complete:
+        hopping = _hopping_settings(args)
+        todo = [e for n in catalog.levels() for e in catalog.at(n) if e.clusters and not e.completeness]
+        complete_rows = run_completeness(catalog, todo, hopping, args.workers or os.cpu_count() or 1,
+                                         progress=not args.quiet and sys.stderr.isatty())
     write_catalog(catalog, out)
     elapsed = time.perf_counter() - start
     print(counts_table(catalog))
+    if complete_rows is not None:
+        print("\nbasin-hopping completeness check:")
+        print(format_table(COMPLETE_HEADERS, complete_rows))
     grown = sum(e.stats.get("minimisations", 0) for k, e in catalog.entries.items()
                 if reuse is None or k not in reuse.entries)
     print(f"\nwrote {out}  ({potential.name()}, N <= {catalog.nmax}; "
@@ -132,6 +147,12 @@ def cmd_query(args) -> int:
         raise InputError(f"composition {args.composition} is not in {args.catalog}")
     if args.klass is not None and args.klass not in (ISOSTATIC, HYPERSTATIC, HYPOSTATIC):
         raise InputError(f"--class must be isostatic, hyperstatic or hypostatic, got {args.klass!r}")
+    if args.sample is not None and want is None:
+        raise InputError("--sample needs --composition")
+    if args.sample is not None and args.sample not in catalog.entries[want].samples:
+        have = ", ".join(sorted(catalog.entries[want].samples)) or "none"
+        raise InputError(f"no sample {args.sample!r} in {args.composition} (have: {have})")
+    keys = QUERY_KEYS + (["probability", "stderr", "found_by"] if args.sample else [])
     records = []
     for n in catalog.levels():
         if args.n is not None and n != args.n:
@@ -146,22 +167,207 @@ def cmd_query(args) -> int:
                                 "energy_per_bubble": c.energy_per_bubble, "n_contacts": c.n_contacts,
                                 "class": c.contact_class, "certificate": c.certificate,
                                 "positions": c.positions.tolist(),
-                                "species": [SPECIES_NAMES[s] for s in c.species]})
+                                "species": [SPECIES_NAMES[s] for s in c.species], "found_by": c.found_by})
+                if args.sample is not None:
+                    sample = e.samples[args.sample]
+                    records[-1]["probability"] = float(sample.probability[c.index - 1])
+                    records[-1]["stderr"] = float(sample.stderr[c.index - 1])
     if args.format == "json":
         print(json.dumps(records, indent=1))
     elif args.format == "csv":
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
-        writer.writerow(QUERY_KEYS)
+        writer.writerow(keys)
         for r in records:
-            writer.writerow([repr(r[k]) if isinstance(r[k], float) else r[k] for k in QUERY_KEYS])
+            writer.writerow([repr(r[k]) if isinstance(r[k], float) else r[k] for k in keys])
         sys.stdout.write(buffer.getvalue())
     else:
-        print(format_table(QUERY_KEYS, [[r[k] for k in QUERY_KEYS] for r in records]))
+        print(format_table(keys, [[r[k] for k in keys] for r in records]))
     return 0
 
 
+# ------------------------------------------------------------------ completeness, sampling, plots
+
+def _selected_entries(catalog, n, composition):
+    from landscape.composition import parse_composition
+    if composition:
+        keys = [parse_composition(c) for c in composition.split(",") if c.strip()]
+        for k in keys:
+            if k not in catalog.entries:
+                raise InputError(f"composition {k[0]}S{k[1]}L is not in the catalogue")
+        return [catalog.entries[k] for k in keys]
+    if n is not None and n not in catalog.levels():
+        raise InputError(f"N = {n} is not in the catalogue (it holds N = {', '.join(map(str, catalog.levels()))})")
+    return [e for m in catalog.levels() if n is None or m == n for e in catalog.at(m) if e.clusters]
+
+
+def _hopping_settings(args):
+    from landscape.basin import HoppingSettings
+    for name in ("steps", "chains"):
+        if getattr(args, name) < 1:
+            raise InputError(f"--{name} must be at least 1")
+    if args.step_size <= 0 or args.temperature <= 0:
+        raise InputError("--step-size and --temperature must be positive")
+    if not 0 <= args.swap <= 1:
+        raise InputError("--swap must be a probability in [0, 1]")
+    if args.pull < 0:
+        raise InputError("--pull must be >= 0")
+    return HoppingSettings(args.steps, args.chains, args.step_size, args.temperature, args.swap, args.pull, args.seed)
+
+
+def run_completeness(catalog, entries, hopping, workers, progress=False) -> list[list]:
+    """Basin hopping on each entry; new minima are added (found_by = basin_hopping)."""
+    import datetime as dt
+
+    from landscape.basin import hop
+    from landscape.cluster import add_minima
+
+    rows = []
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(entries), unit="composition", desc="basin hopping", leave=False)
+    for entry in entries:
+        report = hop(entry, catalog.potential, catalog.settings, hopping, workers)
+        known_clusters = {k[0] for k in report.visited_known}
+        new = [c for c in report.new_clusters]
+        new_labels = {c.certificate for c in new}
+        catalogued_labels = {c.certificate for c in entry.all_minima()}
+        n_new_clusters = len(new_labels - catalogued_labels)
+        n_new_variants = len(new) - sum(1 for c in new if c.certificate not in catalogued_labels)
+        catalogued_before = len(entry.clusters)
+        if new:
+            add_minima(catalog, (entry.n_s, entry.n_l), new)
+        entry.completeness = {
+            **{f"bh_{k}": v for k, v in hopping.as_dict().items()},
+            "steps_total": hopping.steps * hopping.chains,
+            "catalogued_clusters": catalogued_before,
+            "catalogued_minima": report.catalogued,
+            "visited_catalogued_clusters": len(known_clusters),
+            "visited_catalogued_minima": len(report.visited_known),
+            "visited_distinct_minima": len(report.first_seen),
+            "last_new_step": report.last_new_step,
+            "new_clusters": n_new_clusters,
+            "new_variants": n_new_variants,
+            "rejected_unstable_trials": report.unstable,
+            "rejected_fragmented_trials": report.fragmented,
+            "ran": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
+        }
+        rows.append([entry.n, entry.name, catalogued_before, len(known_clusters), n_new_clusters,
+                     n_new_variants, hopping.steps * hopping.chains, report.last_new_step])
+        if bar is not None:
+            bar.update()
+    if bar is not None:
+        bar.close()
+    return rows
+
+
+COMPLETE_HEADERS = ["N", "composition", "catalogued", "visited", "new", "new_variants", "steps", "last_new_step"]
+
+
+def cmd_complete(args) -> int:
+    from landscape.catalog import read_catalog, write_catalog
+    catalog = read_catalog(args.catalog)
+    entries = _selected_entries(catalog, args.n, args.composition)
+    hopping = _hopping_settings(args)
+    rows = run_completeness(catalog, entries, hopping, _workers(args), progress=sys.stderr.isatty())
+    write_catalog(catalog, args.catalog)
+    print(format_table(COMPLETE_HEADERS, rows))
+    found = sum(r[4] + r[5] for r in rows)
+    print(f"\n{'no minimum outside the catalogue was found' if not found else f'{found} new minima added (found_by = basin_hopping)'}; "
+          f"steps per composition = {hopping.chains} chains x {hopping.steps}; "
+          "last_new_step = the step (within a chain) at which the last distinct minimum was first reached")
+    return 0
+
+
+def _workers(args) -> int:
+    w = getattr(args, "workers", None)
+    if w is not None and w < 1:
+        raise InputError(f"--workers must be at least 1, got {w}")
+    return w or os.cpu_count() or 1
+
+
+def cmd_sample(args) -> int:
+    from landscape.catalog import read_catalog, write_catalog
+    from landscape.sampling import sample_basin_hopping, sample_quench
+
+    catalog = read_catalog(args.catalog)
+    if not args.composition:
+        raise InputError("--composition is required (e.g. --composition 3S3L)")
+    (entry,) = _selected_entries(catalog, None, args.composition)
+    if args.runs < 1:
+        raise InputError("--runs must be at least 1")
+    name = args.name or f"{args.protocol}-seed{args.seed}-runs{args.runs}"
+    if "/" in name or not name.strip():
+        raise InputError(f"sample name {name!r} is not allowed")
+    if name in entry.samples:
+        raise InputError(f"{entry.name} already has a sample named {name!r}; choose another --name")
+    start = time.perf_counter()
+    if args.protocol == "quench":
+        if not 0 < args.packing < 0.9:
+            raise InputError("--packing must be in (0, 0.9)")
+        if args.pull < 0:
+            raise InputError("--pull must be >= 0")
+        sample = sample_quench(entry, catalog.potential, catalog.settings, args.runs, args.seed, name,
+                               args.packing, args.pull, _workers(args))
+    elif args.protocol == "basin-hopping":
+        from landscape.basin import HoppingSettings
+        chains = max(1, min(8, args.runs // 1000 or 1))
+        hopping = HoppingSettings(steps=-(-args.runs // chains), chains=chains, seed=args.seed, pull=args.pull)
+        sample = sample_basin_hopping(entry, catalog.potential, catalog.settings, hopping, name, _workers(args))
+    else:
+        raise InputError(f"unknown protocol {args.protocol!r}")
+    entry.samples[name] = sample
+    write_catalog(catalog, args.catalog)
+    elapsed = time.perf_counter() - start
+    rows = [[c.index, c.energy_per_bubble, c.contact_class, int(k), p, e]
+            for c, k, p, e in zip(entry.clusters, sample.counts, sample.probability, sample.stderr)]
+    print(format_table(["index", "energy_per_bubble", "class", "count", "probability", "stderr"], rows))
+    print(f"\nsample '{name}' of {entry.name}: {sample.runs} runs, {sample.classified} classified, "
+          f"{sample.n_fragmented} fragmented, {sample.n_unstable} not MS, {sample.n_unknown} MS but not in the "
+          f"catalogue; seed {sample.seed}; {elapsed:.1f} s")
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from landscape.catalog import read_catalog
+    from landscape import plots
+
+    catalog = read_catalog(args.catalog)
+    stem = os.path.splitext(os.path.basename(args.catalog))[0]
+    if args.kind == "counts":
+        out = args.out or f"{stem}_counts.png"
+        plots.class_counts(catalog, out)
+        print(f"wrote {out}")
+        return 0
+    if not args.composition:
+        raise InputError(f"--kind {args.kind} needs --composition")
+    (entry,) = _selected_entries(catalog, None, args.composition)
+    if args.kind == "energy-probability":
+        if not entry.samples:
+            raise InputError(f"{entry.name} has no sample yet; run 'clusters sample' first")
+        name = args.sample or sorted(entry.samples)[-1]
+        if name not in entry.samples:
+            raise InputError(f"no sample {name!r} in {entry.name} (have: {', '.join(sorted(entry.samples))})")
+        out = args.out or f"{stem}_{entry.name}_energy-probability.png"
+        rho, p = plots.energy_probability(catalog, entry, entry.samples[name], out)
+        print(f"wrote {out}\nSpearman rank correlation of probability with U/N: rho = {rho:.3f}, p-value = {p:.3g} "
+              f"(clusters seen at least once in sample '{name}')")
+        return 0
+    raise InputError(f"unknown plot kind {args.kind!r}")
+
+
 # ------------------------------------------------------------------ entry point
+
+def _add_hopping_options(p):
+    p.add_argument("--steps", type=int, default=2000, help="steps per chain (default 2000)")
+    p.add_argument("--chains", type=int, default=4, help="independent chains per composition (default 4)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--step-size", type=float, default=0.35, help="Gaussian displacement, sigma_LL (default 0.35)")
+    p.add_argument("--temperature", type=float, default=0.3, help="Metropolis temperature, eps_LL (default 0.3)")
+    p.add_argument("--swap", type=float, default=0.1, help="probability of an S<->L swap move (default 0.1)")
+    p.add_argument("--pull", type=float, default=0.02, help="centroid pull before each tight minimisation (default 0.02)")
+
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="clusters", description="Exact catalogues of mechanically stable 2D bubble clusters.")
@@ -178,6 +384,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores); never changes the result")
     b.add_argument("--out", default=None, help="catalogue path (default catalogs/<potential name>.h5)")
     b.add_argument("--quiet", action="store_true", help="no progress bar")
+    b.add_argument("--complete", action="store_true", help="run the basin-hopping completeness check after growth")
+    _add_hopping_options(b)
     b.set_defaults(func=cmd_build)
 
     c = sub.add_parser("counts", help="table of cluster counts per N and composition")
@@ -189,8 +397,38 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--n", type=int, default=None)
     q.add_argument("--composition", default=None)
     q.add_argument("--class", dest="klass", default=None, help="isostatic, hyperstatic or hypostatic")
+    q.add_argument("--sample", default=None, help="add this sample's probability and stderr columns")
     q.add_argument("--format", default="table", choices=["table", "json", "csv"])
     q.set_defaults(func=cmd_query)
+
+    k = sub.add_parser("complete", help="basin-hopping completeness check; adds and flags what growth missed")
+    k.add_argument("catalog")
+    k.add_argument("--n", type=int, default=None)
+    k.add_argument("--composition", default=None, help="one or a comma list (default: all)")
+    _add_hopping_options(k)
+    k.add_argument("--workers", type=int, default=None)
+    k.set_defaults(func=cmd_complete)
+
+    sm = sub.add_parser("sample", help="cluster probabilities from a sampling protocol, stored as a named sample")
+    sm.add_argument("catalog")
+    sm.add_argument("--protocol", required=True, choices=["quench", "basin-hopping"])
+    sm.add_argument("--composition", default=None)
+    sm.add_argument("--runs", type=int, default=10000, help="quenches, or basin-hopping steps in all (default 10000)")
+    sm.add_argument("--seed", type=int, default=0)
+    sm.add_argument("--name", default=None, help="sample name (default <protocol>-seed<S>-runs<M>)")
+    sm.add_argument("--packing", type=float, default=0.3, help="quench: area fraction of the random box (default 0.3)")
+    sm.add_argument("--pull", type=float, default=0.02,
+                    help="centroid pull during the first descent, eps_LL/sigma_LL^2 (default 0.02; 0 = none)")
+    sm.add_argument("--workers", type=int, default=None)
+    sm.set_defaults(func=cmd_sample)
+
+    pl = sub.add_parser("plot", help="figures: energy-probability, counts")
+    pl.add_argument("catalog")
+    pl.add_argument("--kind", required=True, choices=["energy-probability", "counts"])
+    pl.add_argument("--composition", default=None)
+    pl.add_argument("--sample", default=None)
+    pl.add_argument("--out", default=None)
+    pl.set_defaults(func=cmd_plot)
     return parser
 
 

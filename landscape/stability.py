@@ -65,12 +65,12 @@ def assess(x: np.ndarray, species: np.ndarray, potential: Potential, gradient_ma
         # 'soft': the minimiser stopped on a valley flat to round-off (a non-trivial
         # eigenvalue below the ambiguity window), which no threshold would call MS.
         verdict = "not_converged_soft" if smallest_nontrivial < hi else "not_converged"
+    elif not is_connected(adjacency):
+        verdict = "disconnected"   # before the modes: pieces far apart bring extra zero modes
     elif np.any(w < -zero_tol * lam_max):
         verdict = "saddle"
     elif np.count_nonzero(rel <= zero_tol) != 3:
         verdict = "marginal"
-    elif not is_connected(adjacency):
-        verdict = "disconnected"
     else:
         verdict = STABLE
     return StabilityReport(verdict, w, adjacency, n_contacts, contact_class(n_contacts, N),

@@ -46,7 +46,7 @@ def test_query_json(capsys):
     assert code == 0 and len(records) == 24
     first = records[0]
     assert set(first) == {"n", "composition", "index", "energy_per_bubble", "n_contacts", "class",
-                          "certificate", "positions", "species"}
+                          "certificate", "positions", "species", "found_by"}
     assert first["species"] == ["S", "S", "S", "L", "L", "L"] and len(first["positions"]) == 6
     assert [r["index"] for r in records] == list(range(1, 25))
 
@@ -120,3 +120,28 @@ def test_console_script_exit_status(tmp_path):
                              "--out", str(tmp_path / "x.h5")], capture_output=True, text=True)
     assert result.returncode == 2
     assert result.stderr.strip() == "clusters: error: exponents must differ (m = n = 5 is not a valid potential)"
+
+
+def test_complete_sample_query_plot_end_to_end(capsys, tmp_path):
+    path = tmp_path / "c.h5"
+    assert run(capsys, "build", "--nmax", "5", "--out", str(path), "--workers", "1", "--quiet")[0] == 0
+    code, out, _ = run(capsys, "complete", str(path), "--n", "5", "--steps", "200", "--chains", "2", "--workers", "1")
+    assert code == 0 and "no minimum outside the catalogue was found" in out
+    from landscape.catalog import read_catalog
+    entry = read_catalog(str(path)).entries[(3, 2)]
+    assert entry.completeness["visited_catalogued_clusters"] == 6 and entry.completeness["new_clusters"] == 0
+    code, out, _ = run(capsys, "sample", str(path), "--protocol", "quench", "--composition", "3S2L",
+                       "--runs", "600", "--seed", "4", "--name", "q", "--workers", "1")
+    assert code == 0 and "600 runs" in out
+    code, _, err = run(capsys, "sample", str(path), "--protocol", "quench", "--composition", "3S2L",
+                       "--runs", "600", "--seed", "4", "--name", "q")
+    assert code == 2 and "already has a sample named 'q'" in err
+    code, out, _ = run(capsys, "query", str(path), "--composition", "3S2L", "--sample", "q", "--format", "json")
+    records = json.loads(out)
+    assert abs(sum(r["probability"] for r in records) - 1) < 1e-12
+    png = tmp_path / "ep.png"
+    code, out, _ = run(capsys, "plot", str(path), "--kind", "energy-probability", "--composition", "3S2L",
+                       "--sample", "q", "--out", str(png))
+    assert code == 0 and "Spearman" in out and png.read_bytes()[:4] == b"\x89PNG"
+    code, _, err = run(capsys, "plot", str(path), "--kind", "energy-probability", "--composition", "2S3L")
+    assert code == 2 and "no sample yet" in err
