@@ -8,8 +8,12 @@
     clusters complete CATALOG [--n N] [--composition ...] [--steps K] [--chains C] [--seed S]
     clusters sample  CATALOG --protocol quench|basin-hopping --composition 3S3L [--runs M]
                      [--seed S] [--name NAME]
-    clusters plot    CATALOG --kind energy-probability|counts [--composition 3S3L]
-                     [--sample NAME] [--out FILE.png]
+    clusters plot    CATALOG --kind energy-probability|counts|gallery|potential
+                     [--composition 3S3L] [--sample NAME] [--out FILE.png|FILE.svg]
+    clusters distance A B [--scale S]      A, B: CATALOG:3S3L:5 or a CSV of species,x,y
+    clusters compare CATALOG_A CATALOG_B [--composition 3S3L] [--closest-to FILE.csv]
+    clusters gap     --composition 3S3L --potentials 12,6 15,8 20,10 30,50 [--mixing jkr]
+    clusters export  CATALOG --format extxyz|json|csv [--composition ...] --out PATH
 
 Bad input: one line on stderr naming the problem, exit status 2.
 """
@@ -340,6 +344,13 @@ def cmd_plot(args) -> int:
         plots.class_counts(catalog, out)
         print(f"wrote {out}")
         return 0
+    if args.kind == "potential":
+        out = args.out or f"{stem}_potential.png"
+        plots.pair_potentials(catalog, out)
+        print(f"wrote {out}")
+        return 0
+    if args.out and not args.out.lower().endswith((".png", ".svg", ".pdf")):
+        raise InputError(f"--out must end in .png, .svg or .pdf, got {args.out!r}")
     if not args.composition:
         raise InputError(f"--kind {args.kind} needs --composition")
     (entry,) = _selected_entries(catalog, None, args.composition)
@@ -354,7 +365,144 @@ def cmd_plot(args) -> int:
         print(f"wrote {out}\nSpearman rank correlation of probability with U/N: rho = {rho:.3f}, p-value = {p:.3g} "
               f"(clusters seen at least once in sample '{name}')")
         return 0
+    if args.kind == "gallery":
+        out = args.out or f"{stem}_{entry.name}_gallery.png"
+        plots.gallery(catalog, entry, out)
+        print(f"wrote {out}")
+        return 0
     raise InputError(f"unknown plot kind {args.kind!r}")
+
+
+# ------------------------------------------------------------------ structure analysis
+
+def _cluster_spec(text: str, scale: float):
+    """'CATALOG:3S3L:5' -> (positions, species, label); a CSV path -> the measured cluster."""
+    from landscape.catalog import read_catalog
+    from landscape.composition import parse_composition
+    from landscape.distance import read_coordinates
+
+    parts = text.rsplit(":", 2)
+    if len(parts) == 3 and not text.lower().endswith(".csv"):
+        path, comp, index = parts
+        catalog = read_catalog(path)
+        key = parse_composition(comp)
+        if key not in catalog.entries:
+            raise InputError(f"composition {comp} is not in {path}")
+        entry = catalog.entries[key]
+        try:
+            k = int(index)
+        except ValueError:
+            raise InputError(f"cluster index must be an integer, got {index!r}") from None
+        if not 1 <= k <= len(entry.clusters):
+            raise InputError(f"{comp} of {path} has clusters 1..{len(entry.clusters)}, not {k}")
+        c = entry.clusters[k - 1]
+        return c.positions, c.species, f"{os.path.basename(path)}:{comp}:{k}"
+    positions, species = read_coordinates(text, scale)
+    return positions, species, text
+
+
+def cmd_distance(args) -> int:
+    from landscape.distance import align
+    pa, sa, la = _cluster_spec(args.a, args.scale)
+    pb, sb, lb = _cluster_spec(args.b, args.scale)
+    al = align(pa, sa, pb, sb)
+    print(f"Delta R = {al.distance:.6f} sigma_LL  ({la} vs {lb}; {'with' if al.reflected else 'without'} reflection)")
+    return 0
+
+
+def cmd_compare(args) -> int:
+    from landscape.catalog import read_catalog
+    from landscape.compare import compare_entries
+    from landscape.distance import align, read_coordinates
+
+    a = read_catalog(args.catalog_a)
+    if args.closest_to:
+        positions, species = read_coordinates(args.closest_to, args.scale)
+        n_s = int((species == 0).sum())
+        key = (n_s, len(species) - n_s)
+        if key not in a.entries:
+            raise InputError(f"{args.catalog_a} has no composition {n_s}S{key[1]}L for {args.closest_to}")
+        entry = a.entries[key]
+        ranked = sorted(((align(positions, species, c.positions, c.species).distance, c) for c in entry.clusters),
+                        key=lambda t: t[0])
+        print(format_table(["rank", "index", "delta_r", "energy_per_bubble", "class"],
+                           [[k, c.index, d, c.energy_per_bubble, c.contact_class]
+                            for k, (d, c) in enumerate(ranked, start=1)]))
+        return 0
+    if not args.catalog_b:
+        raise InputError("compare needs two catalogues (or --closest-to FILE.csv)")
+    b = read_catalog(args.catalog_b)
+    keys = [k for k in a.entries if k in b.entries]
+    if args.composition:
+        from landscape.composition import parse_composition
+        keys = [parse_composition(c) for c in args.composition.split(",")]
+        for k in keys:
+            if k not in a.entries or k not in b.entries:
+                raise InputError(f"composition {k[0]}S{k[1]}L is not in both catalogues")
+    keys.sort(key=lambda k: (sum(k), -k[0]))
+    for key in keys:
+        matches = compare_entries(a.entries[key], b.entries[key], args.threshold)
+        ea = a.entries[key]
+        names = lambda pairs, e: " ".join(f"{'SL'[e.clusters[0].species[i]]}{i}-{'SL'[e.clusters[0].species[j]]}{j}"
+                                          for i, j in pairs)
+        rows = [[m.status, m.index_a or "-", m.index_b or "-", m.delta_r,
+                 names(m.opened, ea) or "-", names(m.closed, ea) or "-"] for m in matches]
+        counts = {st: sum(m.status == st for m in matches) for st in ("same", "changed", "only-in-A", "only-in-B")}
+        print(f"# {ea.name}: A = {args.catalog_a} ({len(ea.clusters)}), B = {args.catalog_b} "
+              f"({len(b.entries[key].clusters)}): " + ", ".join(f"{v} {k}" for k, v in counts.items()))
+        print(format_table(["status", "index_A", "index_B", "delta_r", "opened (A numbering)", "closed"], rows))
+        print()
+    return 0
+
+
+def cmd_gap(args) -> int:
+    from enumerate.grow import grow
+    from landscape.catalog import default_path, read_catalog
+    from landscape.composition import parse_composition
+    from landscape import gap, plots
+    from landscape.potential import Potential, parse_exponents
+
+    key = parse_composition(args.composition)
+
+    def entry_for(potential):
+        path = default_path(potential, args.catalogs)
+        if os.path.exists(path):
+            catalog = read_catalog(path)
+            if key in catalog.entries:
+                return catalog.entries[key]
+        print(f"# {path} not found: growing {args.composition} for {potential.name()} now", file=sys.stderr)
+        return grow(potential, sum(key), [key], workers=_workers(args)).entries[key]
+
+    ref_pot = Potential(12, 6, args.mixing)
+    reference, pair = gap.reference_cluster(entry_for(ref_pot), ref_pot)
+    results = []
+    for text in args.potentials:
+        pot = Potential(*parse_exponents(text), args.mixing)
+        found = gap.follow_gap(reference, pair, entry_for(pot), pot)
+        if not found:
+            print(f"# ({pot.m:g},{pot.n:g}): neither the closed nor an open form of the cluster is MS", file=sys.stderr)
+        results += found
+    rows = [[f"({r.potential.m:g},{r.potential.n:g})", r.potential.mixing, r.potential.well_width(), r.form,
+             r.index, r.delta_r, r.D, r.dS, r.dL, r.dL_over_dS, r.delta] for r in results]
+    print(f"# reference: (12,6) {args.mixing} {args.composition} cluster {reference.index}, small bubbles "
+          f"{pair[0]} and {pair[1]} (stored order)")
+    print(format_table(["potential", "mixing", "Delta(m,n)", "form", "index", "delta_r_to_ref", "D", "dS", "dL",
+                        "dL/dS", "delta"], rows))
+    out = args.out or f"gap_{args.composition}_{args.mixing}.png"
+    plots.gap_figure(results, f"{args.composition} cluster {reference.index}", out)
+    print(f"wrote {out}")
+    return 0
+
+
+def cmd_export(args) -> int:
+    from landscape.catalog import read_catalog
+    from landscape.export import export
+
+    catalog = read_catalog(args.catalog)
+    entries = _selected_entries(catalog, args.n, args.composition)
+    count = export(catalog, entries, args.format, args.out)
+    print(f"wrote {count} clusters to {args.out} ({args.format})")
+    return 0
 
 
 # ------------------------------------------------------------------ entry point
@@ -424,11 +572,44 @@ def build_parser() -> argparse.ArgumentParser:
 
     pl = sub.add_parser("plot", help="figures: energy-probability, counts")
     pl.add_argument("catalog")
-    pl.add_argument("--kind", required=True, choices=["energy-probability", "counts"])
+    pl.add_argument("--kind", required=True, choices=["energy-probability", "counts", "gallery", "potential"])
     pl.add_argument("--composition", default=None)
     pl.add_argument("--sample", default=None)
     pl.add_argument("--out", default=None)
     pl.set_defaults(func=cmd_plot)
+
+    dist = sub.add_parser("distance", help="configuration-space distance Delta R between two clusters")
+    dist.add_argument("a", help="CATALOG:COMPOSITION:INDEX or a CSV file of species,x,y")
+    dist.add_argument("b")
+    dist.add_argument("--scale", type=float, default=1.0, help="multiply CSV coordinates by this (to sigma_LL)")
+    dist.set_defaults(func=cmd_distance)
+
+    cp = sub.add_parser("compare", help="match clusters across two catalogues")
+    cp.add_argument("catalog_a")
+    cp.add_argument("catalog_b", nargs="?")
+    cp.add_argument("--composition", default=None)
+    cp.add_argument("--threshold", type=float, default=0.6,
+                    help="largest Delta R (sigma_LL) for a 'changed' pair (default 0.6)")
+    cp.add_argument("--closest-to", default=None, help="rank A's clusters by Delta R to a measured CSV cluster")
+    cp.add_argument("--scale", type=float, default=1.0)
+    cp.set_defaults(func=cmd_compare)
+
+    gp = sub.add_parser("gap", help="peripheral gap of the (12,6)-hyperstatic cluster against well width")
+    gp.add_argument("--composition", default="3S3L")
+    gp.add_argument("--potentials", nargs="+", default=["12,6", "15,8", "20,10", "30,50"])
+    gp.add_argument("--mixing", default="jkr")
+    gp.add_argument("--catalogs", default="catalogs", help="folder of catalogues to use (default catalogs)")
+    gp.add_argument("--out", default=None)
+    gp.add_argument("--workers", type=int, default=None)
+    gp.set_defaults(func=cmd_gap)
+
+    ex = sub.add_parser("export", help="write clusters as extxyz, json or csv")
+    ex.add_argument("catalog")
+    ex.add_argument("--format", required=True, choices=["extxyz", "json", "csv"])
+    ex.add_argument("--n", type=int, default=None)
+    ex.add_argument("--composition", default=None)
+    ex.add_argument("--out", required=True)
+    ex.set_defaults(func=cmd_export)
     return parser
 
 

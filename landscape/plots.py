@@ -64,3 +64,97 @@ def class_counts(catalog: Catalog, out: str):
     fig.tight_layout()
     fig.savefig(out, dpi=130)
     plt.close(fig)
+
+
+# ------------------------------------------------------------------ galleries and potentials
+
+SPECIES_COLOUR = {0: "#f4a259", 1: "#5b8e7d"}   # S orange, L green
+
+
+def draw_cluster(ax, cluster, potential, gap_threshold: float = 0.25, title: str | None = None):
+    """Disks to scale (diameter sigma), contacts as solid lines, near gaps
+    (0 < delta < gap_threshold, delta = D / r_infl - 1 of the pair) dashed."""
+    from matplotlib.patches import Circle
+
+    p, s = cluster.positions, cluster.species
+    d = potential.diameters
+    for i in range(cluster.n):
+        ax.add_patch(Circle(p[i], d[s[i]] / 2, facecolor=SPECIES_COLOUR[int(s[i])], edgecolor="black",
+                            linewidth=0.6, alpha=0.85))
+    r_infl = potential.r_inflection
+    for i in range(cluster.n):
+        for j in range(i + 1, cluster.n):
+            xy = np.array([p[i], p[j]]).T
+            if cluster.adjacency[i, j]:
+                ax.plot(*xy, color="black", linewidth=1.0)
+            else:
+                gap = np.hypot(*(p[i] - p[j])) / r_infl[s[i], s[j]] - 1.0
+                if gap < gap_threshold:
+                    ax.plot(*xy, color="crimson", linewidth=0.8, linestyle="--")
+    ax.set_aspect("equal")
+    ax.set_xlim(p[:, 0].min() - 0.7, p[:, 0].max() + 0.7)
+    ax.set_ylim(p[:, 1].min() - 0.7, p[:, 1].max() + 0.7)
+    ax.axis("off")
+    if title:
+        ax.set_title(title, fontsize=7)
+
+
+def gallery(catalog: Catalog, entry: CompositionEntry, out: str, columns: int = 6):
+    """Every cluster of one composition, in index order, one panel each."""
+    K = len(entry.clusters)
+    rows = -(-K // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(1.6 * columns, 1.7 * rows), squeeze=False)
+    for ax in axes.ravel():
+        ax.axis("off")
+    for ax, c in zip(axes.ravel(), entry.clusters):
+        tag = {"hyperstatic": " H", "hypostatic": " P"}.get(c.contact_class, "")
+        draw_cluster(ax, c, catalog.potential, title=f"{c.index}: U/N={c.energy_per_bubble:.4f}{tag}")
+    fig.suptitle(f"{entry.name}, {_title(catalog)}: {K} MS clusters (H hyperstatic; dashed: gaps "
+                 f"within 25% of contact)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def pair_potentials(catalog: Catalog, out: str):
+    pot = catalog.potential
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for (a, b), label, style in (((1, 1), "LL", "-"), ((0, 1), "LS", "--"), ((0, 0), "SS", ":")):
+        r = np.linspace(0.9 * pot.sigma[a, b], min(pot.r_cut[a, b], 3.0) * 1.02, 800)
+        ax.plot(r, pot.pair_energy(r, a, b), style, label=f"{label}: eps = {pot.eps[a, b]:.3f}, "
+                f"r_m = {pot.r_min[a, b]:.3f}")
+    ax.axhline(0, color="grey", linewidth=0.5)
+    ax.set_ylim(-1.2, 1.0)
+    ax.set_xlabel("r  (sigma_LL)")
+    ax.set_ylabel("V(r)  (eps_LL)")
+    ax.set_title(f"{_title(catalog)}, cutoff {pot.cutoff:g} sigma_ij, well width {pot.well_width():.4f}", fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def gap_figure(results: list, reference_name: str, out: str):
+    """delta against Delta(m, n) and against dL/dS, one point per potential."""
+    fig, (left, right) = plt.subplots(1, 2, figsize=(9, 3.8))
+    style = {"closed": dict(marker="o", color="tab:blue"), "open": dict(marker="s", color="tab:red",
+                                                                          markerfacecolor="none")}
+    labelled = set()
+    for r in results:
+        label = f"({r.potential.m:g},{r.potential.n:g})"
+        legend = f"{r.form} (pair {'in contact' if r.form == 'closed' else 'apart'})"
+        kw = dict(linestyle="none", label=legend if r.form not in labelled else None, **style[r.form])
+        labelled.add(r.form)
+        left.plot(r.potential.well_width(), r.delta, **kw)
+        left.annotate(label, (r.potential.well_width(), r.delta), textcoords="offset points", xytext=(4, 4), fontsize=7)
+        right.plot(r.dL_over_dS, r.delta, **kw)
+        right.annotate(label, (r.dL_over_dS, r.delta), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    left.legend(fontsize=8)
+    left.set_xlabel("well width Delta(m,n)  (sigma_ij)")
+    right.set_xlabel("dL / dS")
+    for ax in (left, right):
+        ax.set_ylabel("delta = (D - dS) / dS")
+    fig.suptitle(f"peripheral gap of {reference_name} (hyperstatic for (12,6)) against the range of the potential", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)

@@ -1,0 +1,71 @@
+"""Exports: extended XYZ (readable by ASE), JSON and CSV.
+
+extxyz: one frame per cluster; symbols are the dummy element X (ASE reads it),
+the species S/L is the per-bubble property 'bubble', the diameter 'diameter';
+the comment line carries composition, index, energy, energy_per_bubble,
+n_contacts, class and certificate.  z = 0 for every bubble.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import os
+import tempfile
+
+from landscape.potential import SPECIES_NAMES
+
+FORMATS = ("extxyz", "json", "csv")
+
+
+def _records(catalog, entries):
+    for e in entries:
+        for c in e.clusters:
+            yield e, c
+
+
+def _write_atomic(path: str, write):
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", newline="") as f:
+            write(f)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+
+
+def export(catalog, entries, fmt: str, path: str) -> int:
+    d = catalog.potential.diameters
+    rows = list(_records(catalog, entries))
+
+    def extxyz(f):
+        for e, c in rows:
+            f.write(f"{c.n}\n")
+            f.write('Properties=species:S:1:pos:R:3:bubble:S:1:diameter:R:1 pbc="F F F" '
+                    f"composition={e.name} index={c.index} energy={c.energy!r} "
+                    f"energy_per_bubble={c.energy_per_bubble!r} n_contacts={c.n_contacts} "
+                    f"class={c.contact_class} certificate={c.certificate}\n")
+            for (x, y), s in zip(c.positions, c.species):
+                f.write(f"X {x!r} {y!r} 0.0 {SPECIES_NAMES[s]} {d[s]!r}\n")
+
+    def as_json(f):
+        json.dump([{"n": c.n, "composition": e.name, "index": c.index, "energy": c.energy,
+                    "energy_per_bubble": c.energy_per_bubble, "n_contacts": c.n_contacts,
+                    "class": c.contact_class, "certificate": c.certificate, "found_by": c.found_by,
+                    "positions": c.positions.tolist(), "species": [SPECIES_NAMES[s] for s in c.species]}
+                   for e, c in rows], f, indent=1)
+
+    def as_csv(f):
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(["composition", "index", "bubble", "species", "x", "y", "diameter", "energy_per_bubble", "class"])
+        for e, c in rows:
+            for k, ((x, y), s) in enumerate(zip(c.positions, c.species)):
+                w.writerow([e.name, c.index, k, SPECIES_NAMES[s], repr(x), repr(y), repr(d[s]),
+                            repr(c.energy_per_bubble), c.contact_class])
+
+    _write_atomic(path, {"extxyz": extxyz, "json": as_json, "csv": as_csv}[fmt])
+    return len(rows)
