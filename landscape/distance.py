@@ -69,7 +69,9 @@ def align(a: np.ndarray, species_a: np.ndarray, b: np.ndarray, species_b: np.nda
     c, s = np.cos(theta), np.sin(theta)
     Bm = B * np.array([1.0, -1.0]) if reflected else B
     aligned = Bm[perm] @ np.array([[c, s], [-s, c]]) + a.mean(axis=0)
-    return Alignment(float(np.sqrt(max(d2, 0.0))), perm, reflected, aligned)
+    # recomputed from coordinates: the expanded form above cancels badly near zero
+    distance = float(np.sqrt(np.sum((a - aligned) ** 2)))
+    return Alignment(distance, perm, reflected, aligned)
 
 
 def delta_r(a, species_a, b, species_b) -> float:

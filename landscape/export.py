@@ -46,11 +46,11 @@ def export(catalog, entries, fmt: str, path: str) -> int:
         for e, c in rows:
             f.write(f"{c.n}\n")
             f.write('Properties=species:S:1:pos:R:3:bubble:S:1:diameter:R:1 pbc="F F F" '
-                    f"composition={e.name} index={c.index} energy={c.energy!r} "
-                    f"energy_per_bubble={c.energy_per_bubble!r} n_contacts={c.n_contacts} "
+                    f"composition={e.name} index={c.index} energy={float(c.energy)!r} "
+                    f"energy_per_bubble={float(c.energy_per_bubble)!r} n_contacts={c.n_contacts} "
                     f"class={c.contact_class} certificate={c.certificate}\n")
             for (x, y), s in zip(c.positions, c.species):
-                f.write(f"X {x!r} {y!r} 0.0 {SPECIES_NAMES[s]} {d[s]!r}\n")
+                f.write(f"X {float(x)!r} {float(y)!r} 0.0 {SPECIES_NAMES[s]} {float(d[s])!r}\n")
 
     def as_json(f):
         json.dump([{"n": c.n, "composition": e.name, "index": c.index, "energy": c.energy,
@@ -64,8 +64,8 @@ def export(catalog, entries, fmt: str, path: str) -> int:
         w.writerow(["composition", "index", "bubble", "species", "x", "y", "diameter", "energy_per_bubble", "class"])
         for e, c in rows:
             for k, ((x, y), s) in enumerate(zip(c.positions, c.species)):
-                w.writerow([e.name, c.index, k, SPECIES_NAMES[s], repr(x), repr(y), repr(d[s]),
-                            repr(c.energy_per_bubble), c.contact_class])
+                w.writerow([e.name, c.index, k, SPECIES_NAMES[s], repr(float(x)), repr(float(y)), repr(float(d[s])),
+                            repr(float(c.energy_per_bubble)), c.contact_class])
 
     _write_atomic(path, {"extxyz": extxyz, "json": as_json, "csv": as_csv}[fmt])
     return len(rows)

@@ -145,3 +145,24 @@ def test_complete_sample_query_plot_end_to_end(capsys, tmp_path):
     assert code == 0 and "Spearman" in out and png.read_bytes()[:4] == b"\x89PNG"
     code, _, err = run(capsys, "plot", str(path), "--kind", "energy-probability", "--composition", "2S3L")
     assert code == 2 and "no sample yet" in err
+
+
+def test_distance_compare_gap_export_commands(capsys, tmp_path):
+    code, out, _ = run(capsys, "distance", f"{SHIPPED_12_6}:3S3L:1", f"{SHIPPED_12_6}:3S3L:1")
+    assert code == 0 and "Delta R = 0.000000" in out
+    code, out, _ = run(capsys, "distance", f"{SHIPPED_12_6}:3S3L:1", f"{SHIPPED_30_50}:3S3L:2")
+    assert code == 0 and float(out.split()[3]) > 0
+    code, _, err = run(capsys, "distance", f"{SHIPPED_12_6}:3S3L:99", f"{SHIPPED_12_6}:3S3L:1")
+    assert code == 2 and "clusters 1..24" in err
+    code, out, _ = run(capsys, "compare", SHIPPED_12_6, SHIPPED_30_50, "--composition", "3S3L")
+    assert code == 0 and "22 same, 2 changed, 0 only-in-A, 4 only-in-B" in out
+    png = tmp_path / "gap.png"
+    code, out, _ = run(capsys, "gap", "--potentials", "12,6", "30,50", "--catalogs",
+                       os.path.dirname(SHIPPED_12_6), "--out", str(png))
+    assert code == 0 and png.exists() and "open" in out
+    xyz = tmp_path / "c.extxyz"
+    code, out, _ = run(capsys, "export", SHIPPED_12_6, "--format", "extxyz", "--composition", "3S3L", "--out", str(xyz))
+    assert code == 0 and "wrote 24 clusters" in out
+    gal = tmp_path / "g.svg"
+    code, out, _ = run(capsys, "plot", SHIPPED_30_50, "--kind", "gallery", "--composition", "3S3L", "--out", str(gal))
+    assert code == 0 and gal.read_text().lstrip().startswith("<?xml")
