@@ -6,8 +6,10 @@
     clusters query   CATALOG [--n N] [--composition 3S3L] [--class CLASS] [--sample NAME]
                      [--format table|json|csv]
     clusters complete CATALOG [--n N] [--composition ...] [--steps K] [--chains C] [--seed S]
-    clusters sample  CATALOG --protocol quench|basin-hopping --composition 3S3L [--runs M]
-                     [--seed S] [--name NAME]
+    clusters sample  CATALOG --protocol quench|basin-hopping|cooling|insertion --composition 3S3L
+                     [--runs M] [--seed S] [--name NAME] [--rate R] [--t0 T] [--boundary open|closed]
+                     [--order LLLSSS|random|all]
+    clusters fit-orders CATALOG --composition 3S3L --target FILE.csv
     clusters plot    CATALOG --kind energy-probability|counts|gallery|potential
                      [--composition 3S3L] [--sample NAME] [--out FILE.png|FILE.svg]
     clusters distance A B [--scale S]      A, B: CATALOG:3S3L:5 or a CSV of species,x,y
@@ -26,6 +28,8 @@ import json
 import os
 import sys
 import time
+
+import numpy as np
 
 from landscape.errors import InputError
 
@@ -308,6 +312,7 @@ def cmd_sample(args) -> int:
         raise InputError(f"{entry.name} already has a sample named {name!r}; choose another --name")
     start = time.perf_counter()
     if args.protocol == "quench":
+        args.packing = 0.3 if args.packing is None else args.packing
         if not 0 < args.packing < 0.9:
             raise InputError("--packing must be in (0, 0.9)")
         if args.pull < 0:
@@ -320,7 +325,29 @@ def cmd_sample(args) -> int:
         hopping = HoppingSettings(steps=-(-args.runs // chains), chains=chains, seed=args.seed, pull=args.pull)
         sample = sample_basin_hopping(entry, catalog.potential, catalog.settings, hopping, name, _workers(args))
     else:
-        raise InputError(f"unknown protocol {args.protocol!r}")
+        from landscape.protocols import all_orders, sample_protocol
+        options = dict(t0=args.t0, rate=args.rate, dt=args.dt, gamma=args.gamma, packing=args.packing)
+        if args.rate is not None and not 1e-4 <= args.rate <= 1.0:
+            raise InputError(f"--rate must be between 1e-4 and 1, got {args.rate}")
+        if args.protocol == "insertion" and args.order and args.order.lower() == "all":
+            orders = all_orders(entry.n_s, entry.n_l)
+            names = [f"{name}-{o}" for o in orders]
+            for n in names:
+                if n in entry.samples:
+                    raise InputError(f"{entry.name} already has a sample named {n!r}; choose another --name")
+            rows = []
+            for o, n in zip(orders, names):
+                smp = sample_protocol(entry, catalog.potential, catalog.settings, "insertion", args.runs, args.seed,
+                                      n, order=o, workers=_workers(args), **options)
+                entry.samples[n] = smp
+                rows.append([o, n, smp.classified, smp.n_fragmented, smp.n_unstable, smp.n_unknown])
+            write_catalog(catalog, args.catalog)
+            print(format_table(["order", "sample", "classified", "fragmented", "not_ms", "unknown"], rows))
+            print(f"\n{len(orders)} insertion orders of {entry.name}, {args.runs} runs each, seed {args.seed}; "
+                  f"{time.perf_counter() - start:.1f} s")
+            return 0
+        sample = sample_protocol(entry, catalog.potential, catalog.settings, args.protocol, args.runs, args.seed,
+                                 name, order=args.order, boundary=args.boundary, workers=_workers(args), **options)
     entry.samples[name] = sample
     write_catalog(catalog, args.catalog)
     elapsed = time.perf_counter() - start
@@ -365,12 +392,70 @@ def cmd_plot(args) -> int:
         print(f"wrote {out}\nSpearman rank correlation of probability with U/N: rho = {rho:.3f}, p-value = {p:.3g} "
               f"(clusters seen at least once in sample '{name}')")
         return 0
+    if args.kind == "probabilities":
+        if not args.samples:
+            raise InputError("--kind probabilities needs --samples NAME,NAME or CATALOG:NAME,...")
+        series = []
+        for spec in args.samples.split(","):
+            path, _, sname = spec.rpartition(":") if ":" in spec else ("", "", spec)
+            other = read_catalog(path) if path else catalog
+            if (entry.n_s, entry.n_l) not in other.entries:
+                raise InputError(f"{path} has no composition {entry.name}")
+            oe = other.entries[(entry.n_s, entry.n_l)]
+            if sname not in oe.samples:
+                raise InputError(f"no sample {sname!r} in {entry.name} of {path or args.catalog}")
+            series.append((other, oe, oe.samples[sname]))
+        out = args.out or f"{stem}_{entry.name}_probabilities.png"
+        plots.probabilities(catalog, entry, series, out)
+        print(f"wrote {out}")
+        return 0
     if args.kind == "gallery":
         out = args.out or f"{stem}_{entry.name}_gallery.png"
         plots.gallery(catalog, entry, out)
         print(f"wrote {out}")
         return 0
     raise InputError(f"unknown plot kind {args.kind!r}")
+
+
+def cmd_fit_orders(args) -> int:
+    from landscape.catalog import read_catalog
+    from landscape.protocols import fit_order_weights
+
+    catalog = read_catalog(args.catalog)
+    (entry,) = _selected_entries(catalog, None, args.composition)
+    samples = [smp for smp in entry.samples.values() if smp.protocol == "insertion"
+               and smp.parameters.get("order") not in (None, "random")
+               and (args.prefix is None or smp.name.startswith(args.prefix))]
+    if not samples:
+        raise InputError(f"{entry.name} has no insertion-order samples; run 'clusters sample --protocol insertion "
+                         f"--order all' first")
+    target = np.zeros(len(entry.clusters))
+    try:
+        with open(args.target) as f:
+            for number, line in enumerate(f, start=1):
+                parts = [p.strip() for p in line.split(",")]
+                if not line.strip() or line.startswith("#"):
+                    continue
+                try:
+                    index, p = int(parts[0]), float(parts[1])
+                except (ValueError, IndexError):
+                    if number == 1:
+                        continue
+                    raise InputError(f"{args.target}:{number}: expected 'index,probability'") from None
+                if not 1 <= index <= len(target):
+                    raise InputError(f"{args.target}:{number}: cluster index {index} outside 1..{len(target)}")
+                target[index - 1] = p
+    except OSError as exc:
+        raise InputError(f"cannot read {args.target}: {exc.strerror}") from None
+    if target.sum() <= 0:
+        raise InputError(f"{args.target} holds no positive probability")
+    target = target / target.sum()
+    w, rms, fitted = fit_order_weights(samples, target)
+    print(format_table(["order", "sample", "weight"],
+                       [[smp.parameters["order"], smp.name, wk] for smp, wk in zip(samples, w)]))
+    print(f"\nrms deviation from the target: {rms:.6f}\n")
+    print(format_table(["index", "target", "fitted"], [[k + 1, t, fv] for k, (t, fv) in enumerate(zip(target, fitted))]))
+    return 0
 
 
 # ------------------------------------------------------------------ structure analysis
@@ -559,12 +644,19 @@ def build_parser() -> argparse.ArgumentParser:
 
     sm = sub.add_parser("sample", help="cluster probabilities from a sampling protocol, stored as a named sample")
     sm.add_argument("catalog")
-    sm.add_argument("--protocol", required=True, choices=["quench", "basin-hopping"])
+    sm.add_argument("--protocol", required=True, choices=["quench", "basin-hopping", "cooling", "insertion"])
     sm.add_argument("--composition", default=None)
     sm.add_argument("--runs", type=int, default=10000, help="quenches, or basin-hopping steps in all (default 10000)")
     sm.add_argument("--seed", type=int, default=0)
     sm.add_argument("--name", default=None, help="sample name (default <protocol>-seed<S>-runs<M>)")
-    sm.add_argument("--packing", type=float, default=0.3, help="quench: area fraction of the random box (default 0.3)")
+    sm.add_argument("--packing", type=float, default=None,
+                    help="area fraction of the random box / cell (default 0.3)")
+    sm.add_argument("--rate", type=float, default=None, help="cooling/insertion: cooling rate R (default 0.1)")
+    sm.add_argument("--t0", type=float, default=None, help="cooling/insertion: initial temperature (default 0.5)")
+    sm.add_argument("--boundary", default="open", choices=["open", "closed"], help="cooling: open (default) or closed")
+    sm.add_argument("--order", default=None, help="insertion: e.g. LLLSSS, random, or all (one sample per order)")
+    sm.add_argument("--dt", type=float, default=None, help="time step (default 0.005)")
+    sm.add_argument("--gamma", type=float, default=None, help="Langevin friction (default 1)")
     sm.add_argument("--pull", type=float, default=0.02,
                     help="centroid pull during the first descent, eps_LL/sigma_LL^2 (default 0.02; 0 = none)")
     sm.add_argument("--workers", type=int, default=None)
@@ -572,11 +664,20 @@ def build_parser() -> argparse.ArgumentParser:
 
     pl = sub.add_parser("plot", help="figures: energy-probability, counts")
     pl.add_argument("catalog")
-    pl.add_argument("--kind", required=True, choices=["energy-probability", "counts", "gallery", "potential"])
+    pl.add_argument("--kind", required=True,
+                    choices=["energy-probability", "counts", "gallery", "potential", "probabilities"])
+    pl.add_argument("--samples", default=None, help="probabilities: NAME or CATALOG:NAME, comma separated")
     pl.add_argument("--composition", default=None)
     pl.add_argument("--sample", default=None)
     pl.add_argument("--out", default=None)
     pl.set_defaults(func=cmd_plot)
+
+    fo = sub.add_parser("fit-orders", help="weights of insertion orders that best reproduce a target")
+    fo.add_argument("catalog")
+    fo.add_argument("--composition", required=True)
+    fo.add_argument("--target", required=True, help="CSV of cluster index, probability")
+    fo.add_argument("--prefix", default=None, help="use only the order samples whose names start with this")
+    fo.set_defaults(func=cmd_fit_orders)
 
     dist = sub.add_parser("distance", help="configuration-space distance Delta R between two clusters")
     dist.add_argument("a", help="CATALOG:COMPOSITION:INDEX or a CSV file of species,x,y")

@@ -158,3 +158,37 @@ def gap_figure(results: list, reference_name: str, out: str):
     fig.tight_layout()
     fig.savefig(out, dpi=130)
     plt.close(fig)
+
+
+def probabilities(catalog: Catalog, entry: CompositionEntry, series: list, out: str):
+    """Probability per cluster index of `entry`, one bar group per cluster, one colour per
+    sample; samples of other catalogues are matched by certificate, and their clusters
+    that `entry` lacks are appended after its last index."""
+    labels = [c.certificate for c in entry.clusters]
+    extra: list[str] = []
+    for _, oe, _ in series:
+        for c in oe.clusters:
+            if c.certificate not in labels and c.certificate not in extra:
+                extra.append(c.certificate)
+    columns = labels + extra
+    x = np.arange(1, len(columns) + 1)
+    width = 0.8 / len(series)
+    fig, ax = plt.subplots(figsize=(max(6, 0.3 * len(columns) * max(1, len(series) / 2)), 4))
+    for k, (other, oe, sample) in enumerate(series):
+        p = np.zeros(len(columns))
+        e = np.zeros(len(columns))
+        for c, pk, ek in zip(oe.clusters, sample.probability, sample.stderr):
+            j = columns.index(c.certificate)
+            p[j], e[j] = pk, ek
+        pot = other.potential
+        ax.bar(x + (k - (len(series) - 1) / 2) * width, p, width, yerr=e, capsize=1.5,
+               label=f"({pot.m:g},{pot.n:g}) {pot.mixing}: {sample.name} ({sample.classified})")
+    ax.set_xticks(x)
+    ax.set_xticklabels([str(i) if i <= len(labels) else f"+{i - len(labels)}" for i in x], fontsize=7)
+    ax.set_xlabel(f"cluster index in {_title(catalog)} (+k: not in this catalogue)")
+    ax.set_ylabel("probability")
+    ax.set_title(entry.name, fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)

@@ -42,7 +42,7 @@ class Tally:
 
     def __init__(self, entry: CompositionEntry):
         self.counts = np.zeros(len(entry.clusters), dtype=np.int64)
-        self.unstable = self.fragmented = 0
+        self.unstable = self.fragmented = self.unplaced = 0
         self.unknown: list = []
 
     def add(self, outcome):
@@ -59,11 +59,14 @@ class Tally:
         self.counts += other.counts
         self.unstable += other.unstable
         self.fragmented += other.fragmented
+        self.unplaced += other.unplaced
         self.unknown += other.unknown
 
     def sample(self, name, protocol, parameters, seed, runs, n) -> Sample:
         positions = np.array([c.positions for c in self.unknown]).reshape(-1, n, 2)
-        return Sample(name, protocol, parameters, seed, runs, self.counts.copy(), self.unstable,
+        if self.unplaced:
+            parameters = dict(parameters, runs_not_placed=self.unplaced)
+        return Sample(name, protocol, parameters, seed, runs, self.counts.copy(), self.unstable + self.unplaced,
                       self.fragmented, len(self.unknown), positions, [c.certificate for c in self.unknown],
                       _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
 

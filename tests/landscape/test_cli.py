@@ -166,3 +166,28 @@ def test_distance_compare_gap_export_commands(capsys, tmp_path):
     gal = tmp_path / "g.svg"
     code, out, _ = run(capsys, "plot", SHIPPED_30_50, "--kind", "gallery", "--composition", "3S3L", "--out", str(gal))
     assert code == 0 and gal.read_text().lstrip().startswith("<?xml")
+
+
+def test_cooling_insertion_fit_orders_probabilities_commands(capsys, tmp_path):
+    path = tmp_path / "c.h5"
+    assert run(capsys, "build", "--nmax", "4", "--out", str(path), "--workers", "1", "--quiet")[0] == 0
+    code, out, _ = run(capsys, "sample", str(path), "--protocol", "cooling", "--composition", "2S2L", "--runs", "200",
+                       "--rate", "0.1", "--boundary", "closed", "--name", "p1", "--workers", "1")
+    assert code == 0 and "200 runs" in out
+    code, out, _ = run(capsys, "sample", str(path), "--protocol", "insertion", "--composition", "2S2L",
+                       "--order", "all", "--runs", "60", "--name", "ins", "--workers", "1")
+    assert code == 0 and "6 insertion orders" in out
+    target = tmp_path / "target.csv"
+    target.write_text("index,probability\n1,0.2\n2,0.5\n3,0.3\n")
+    code, out, _ = run(capsys, "fit-orders", str(path), "--composition", "2S2L", "--target", str(target))
+    assert code == 0 and "rms deviation from the target" in out
+    png = tmp_path / "p.png"
+    code, out, _ = run(capsys, "plot", str(path), "--kind", "probabilities", "--composition", "2S2L",
+                       "--samples", "p1,ins-LLSS", "--out", str(png))
+    assert code == 0 and png.read_bytes()[:4] == b"\x89PNG"
+    code, _, err = run(capsys, "sample", str(path), "--protocol", "insertion", "--composition", "2S2L",
+                       "--order", "LLLS", "--runs", "10")
+    assert code == 2 and "does not match composition" in err
+    code, _, err = run(capsys, "sample", str(path), "--protocol", "cooling", "--composition", "2S2L",
+                       "--rate", "5", "--runs", "10")
+    assert code == 2 and "--rate" in err
