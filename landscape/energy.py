@@ -41,10 +41,21 @@ def pair_terms(r, sig, eps, m, n, A, B):
     return v, dv, d2v
 
 
+@njit(cache=True, inline="always")
+def _even_halves(m, n):
+    """(m/2, n/2, True) for even integer exponents, else (0, 0, False)."""
+    mi = int(m)
+    ni = int(n)
+    if mi == m and ni == n and mi % 2 == 0 and ni % 2 == 0:
+        return mi // 2, ni // 2, True
+    return 0, 0, False
+
+
 @njit(cache=True)
 def energy(x, species, sigma, eps, r_cut, m, n):
     """U(x), a float."""
     A, B = lj_coefficients(m, n)
+    mh, nh, even = _even_halves(m, n)
     N = species.shape[0]
     u = 0.0
     for i in range(N):
@@ -52,30 +63,41 @@ def energy(x, species, sigma, eps, r_cut, m, n):
             a, b = species[i], species[j]
             dx = x[2 * i] - x[2 * j]
             dy = x[2 * i + 1] - x[2 * j + 1]
-            r = np.sqrt(dx * dx + dy * dy)
-            if r < r_cut[a, b]:
-                qm, qn = powers(sigma[a, b] / r, m, n)
+            r2 = dx * dx + dy * dy
+            if r2 < r_cut[a, b] * r_cut[a, b]:
+                q2 = sigma[a, b] * sigma[a, b] / r2
+                if even:
+                    qm, qn = q2**mh, q2**nh
+                else:
+                    qm, qn = powers(np.sqrt(q2), m, n)
                 u += eps[a, b] * (A * qm - B * qn)
     return u
 
 
 @njit(cache=True)
 def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
-    """U(x); writes dU/dx into g, shape (2N,)."""
+    """U(x); writes dU/dx into g, shape (2N,).  Works on r^2 only: with even integer
+    exponents the pair loop needs no square root and no general pow()."""
     A, B = lj_coefficients(m, n)
+    mh, nh, even = _even_halves(m, n)
     N = species.shape[0]
     u = 0.0
-    g[:] = 0.0
+    for k in range(2 * N):
+        g[k] = 0.0
     for i in range(N):
         for j in range(i + 1, N):
             a, b = species[i], species[j]
             dx = x[2 * i] - x[2 * j]
             dy = x[2 * i + 1] - x[2 * j + 1]
-            r = np.sqrt(dx * dx + dy * dy)
-            if r < r_cut[a, b]:
-                qm, qn = powers(sigma[a, b] / r, m, n)
+            r2 = dx * dx + dy * dy
+            if r2 < r_cut[a, b] * r_cut[a, b]:
+                q2 = sigma[a, b] * sigma[a, b] / r2
+                if even:
+                    qm, qn = q2**mh, q2**nh
+                else:
+                    qm, qn = powers(np.sqrt(q2), m, n)
                 u += eps[a, b] * (A * qm - B * qn)
-                f = eps[a, b] * (-m * A * qm + n * B * qn) / (r * r)  # (dV/dr) / r
+                f = eps[a, b] * (-m * A * qm + n * B * qn) / r2  # (dV/dr) / r
                 g[2 * i] += f * dx
                 g[2 * i + 1] += f * dy
                 g[2 * j] -= f * dx

@@ -30,6 +30,8 @@ def _max_abs(v):
         a = abs(v[k])
         if a > out:
             out = a
+        elif a != a:
+            return np.inf  # NaN: never 'converged'
     return out
 
 
@@ -126,7 +128,7 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
             for j in range(D):
                 xn[j] = x[j] + step_length * d[j]
             un = energy_gradient_pulled(xn, species, sigma, eps, r_cut, m, n, pull, gn)
-            if un <= u + 1e-4 * step_length * slope:
+            if un <= u + 1e-4 * step_length * slope and np.isfinite(un):
                 accepted = True
                 break
             step_length *= 0.5
@@ -140,7 +142,11 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
             if escapes > max_escapes:
                 status = STALLED
                 break
-            tiny = 1e-9 / biggest_step(d)
+            big = biggest_step(d)
+            if not (big > 0.0 and np.isfinite(big)):
+                status = STALLED   # overflowed energies (bubbles all but on top of each other)
+                break
+            tiny = 1e-9 / big
             for j in range(D):
                 xn[j] = x[j] + tiny * d[j]
             un = energy_gradient_pulled(xn, species, sigma, eps, r_cut, m, n, pull, gn)
@@ -170,6 +176,70 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
 
 
 @njit(cache=True)
+def _projected_newton_step(H, g, x, p):
+    """Newton step p = -(H + c P)^-1 g with P the projector on the three rigid-body
+    modes (two translations, rotation about the centroid) and c the largest
+    diagonal element of H, by Cholesky.  Returns False, leaving p undefined, if
+    that matrix is not positive definite with margin 1e-10 c (then the
+    eigen-decomposition path is taken): near a minimum it nearly always is, and a
+    14 x 14 Cholesky costs a fraction of an eigen-decomposition."""
+    D = x.shape[0]
+    N = D // 2
+    c = 0.0
+    for k in range(D):
+        if H[k, k] > c:
+            c = H[k, k]
+    if not c > 0.0:
+        return False
+    cx = 0.0
+    cy = 0.0
+    for i in range(N):
+        cx += x[2 * i]
+        cy += x[2 * i + 1]
+    cx /= N
+    cy /= N
+    rot = np.empty(D)
+    norm = 0.0
+    for i in range(N):
+        rot[2 * i] = -(x[2 * i + 1] - cy)
+        rot[2 * i + 1] = x[2 * i] - cx
+        norm += rot[2 * i] ** 2 + rot[2 * i + 1] ** 2
+    norm = np.sqrt(norm)
+    A = H.copy()
+    for a in range(D):
+        for b in range(D):
+            t = (1.0 / N) if (a % 2) == (b % 2) else 0.0
+            if norm > 0.0:
+                t += rot[a] * rot[b] / (norm * norm)
+            A[a, b] += c * t
+    # in-place Cholesky, lower triangle
+    for j in range(D):
+        d = A[j, j]
+        for k in range(j):
+            d -= A[j, k] * A[j, k]
+        if d <= 1e-10 * c:
+            return False
+        d = np.sqrt(d)
+        A[j, j] = d
+        for i in range(j + 1, D):
+            v = A[i, j]
+            for k in range(j):
+                v -= A[i, k] * A[j, k]
+            A[i, j] = v / d
+    for i in range(D):          # L z = -g
+        v = -g[i]
+        for k in range(i):
+            v -= A[i, k] * p[k]
+        p[i] = v / A[i, i]
+    for i in range(D - 1, -1, -1):  # L^T p = z
+        v = p[i]
+        for k in range(i + 1, D):
+            v -= A[k, i] * p[k]
+        p[i] = v / A[i, i]
+    return True
+
+
+@njit(cache=True)
 def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
     """Modified Newton on the exact Hessian: step -sum_k (v_k.g)/|lambda_k| v_k over
     the non-trivial modes (|lambda| > 1e-10 lambda_max; the rigid-body modes are
@@ -193,18 +263,20 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
             status = CONVERGED
             break
         H = hessian(x, species, sigma, eps, r_cut, m, n)
-        w, V = np.linalg.eigh(H)
-        lam_max = max(abs(w[0]), abs(w[-1]))
-        for j in range(D):
-            p[j] = 0.0
-        for k in range(D):
-            if abs(w[k]) > 1e-10 * lam_max:
-                c = 0.0
-                for j in range(D):
-                    c += V[j, k] * g[j]
-                c /= abs(w[k])
-                for j in range(D):
-                    p[j] -= c * V[j, k]
+        if not _projected_newton_step(H, g, x, p):
+            # not positive definite off the rigid-body modes: the |lambda| step
+            w, V = np.linalg.eigh(H)
+            lam_max = max(abs(w[0]), abs(w[-1]))
+            for j in range(D):
+                p[j] = 0.0
+            for k in range(D):
+                if abs(w[k]) > 1e-10 * lam_max:
+                    c = 0.0
+                    for j in range(D):
+                        c += V[j, k] * g[j]
+                    c /= abs(w[k])
+                    for j in range(D):
+                        p[j] -= c * V[j, k]
         biggest = biggest_step(p)
         if biggest > max_step:
             for j in range(D):
@@ -220,7 +292,9 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
                 xn[j] = x[j] + step_length * p[j]
             un = energy_gradient(xn, species, sigma, eps, r_cut, m, n, gn)
             gnmax = _max_abs(gn)
-            if un < u + 1e-4 * step_length * slope or (gnmax < gmax and un <= u + round_off):
+            if not np.isfinite(un):
+                pass
+            elif un < u + 1e-4 * step_length * slope or (gnmax < gmax and un <= u + round_off):
                 accepted = True
                 break
             step_length *= 0.5
