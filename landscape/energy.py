@@ -54,24 +54,7 @@ def _even_halves(m, n):
 @njit(cache=True)
 def energy(x, species, sigma, eps, r_cut, m, n):
     """U(x), a float."""
-    A, B = lj_coefficients(m, n)
-    mh, nh, even = _even_halves(m, n)
-    N = species.shape[0]
-    u = 0.0
-    for i in range(N):
-        for j in range(i + 1, N):
-            a, b = species[i], species[j]
-            dx = x[2 * i] - x[2 * j]
-            dy = x[2 * i + 1] - x[2 * j + 1]
-            r2 = dx * dx + dy * dy
-            if r2 < r_cut[a, b] * r_cut[a, b]:
-                q2 = sigma[a, b] * sigma[a, b] / r2
-                if even:
-                    qm, qn = q2**mh, q2**nh
-                else:
-                    qm, qn = powers(np.sqrt(q2), m, n)
-                u += eps[a, b] * (A * qm - B * qn)
-    return u
+    return energy_gradient(x, species, sigma, eps, r_cut, m, n, np.empty(x.shape[0]))
 
 
 @njit(cache=True)
@@ -106,6 +89,18 @@ def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
 
 
 @njit(cache=True)
+def centroid(x):
+    """(x_c, y_c) of flat coordinates x, shape (2N,)."""
+    N = x.shape[0] // 2
+    cx = 0.0
+    cy = 0.0
+    for i in range(N):
+        cx += x[2 * i]
+        cy += x[2 * i + 1]
+    return cx / N, cy / N
+
+
+@njit(cache=True)
 def energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, pull, g):
     """U(x) + (pull/2) sum_i |x_i - centroid|^2; writes its gradient into g.
 
@@ -116,13 +111,7 @@ def energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, pull, g):
     if pull == 0.0:
         return u
     N = species.shape[0]
-    cx = 0.0
-    cy = 0.0
-    for i in range(N):
-        cx += x[2 * i]
-        cy += x[2 * i + 1]
-    cx /= N
-    cy /= N
+    cx, cy = centroid(x)
     for i in range(N):
         dx = x[2 * i] - cx
         dy = x[2 * i + 1] - cy

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from landscape.energy import energy_gradient, energy_gradient_pulled
+from landscape.energy import centroid, energy_gradient, energy_gradient_pulled
 from landscape.hessian import hessian
 
 CONVERGED, MAX_ITERATIONS, STALLED = 0, 1, 2
@@ -191,13 +191,7 @@ def _projected_newton_step(H, g, x, p):
             c = H[k, k]
     if not c > 0.0:
         return False
-    cx = 0.0
-    cy = 0.0
-    for i in range(N):
-        cx += x[2 * i]
-        cy += x[2 * i + 1]
-    cx /= N
-    cy /= N
+    cx, cy = centroid(x)
     rot = np.empty(D)
     norm = 0.0
     for i in range(N):

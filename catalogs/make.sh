@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Rebuild every shipped catalogue exactly as shipped: growth, the basin-hopping
+# completeness check, and the 3S3L samples of (12,6) and (30,50) JKR.
+# Run from the repository root:  bash catalogs/make.sh   (about 25 minutes on 2 cores)
+set -euo pipefail
+for spec in "12,6 jkr" "15,8 jkr" "20,10 jkr" "30,50 jkr" "12,6 cubic" "12,6 uniform"; do
+    set -- $spec
+    clusters build --potential "$1" --mixing "$2" --quiet
+done
+for f in catalogs/lj*.h5; do
+    echo "=== $f"
+    clusters complete "$f" --steps 5000 --chains 4 --seed 1
+done
+for name in lj12-6_jkr lj30-50_jkr; do
+    f=catalogs/$name.h5
+    echo "=== samples of $f"
+    clusters sample "$f" --protocol quench --composition 3S3L --runs 10000 --seed 1 --name quench
+    clusters sample "$f" --protocol basin-hopping --composition 3S3L --runs 20000 --seed 1 --name basin-hopping
+    clusters sample "$f" --protocol cooling --composition 3S3L --runs 10000 --rate 0.1 --boundary open --seed 1 \
+        --name protocol1-open-R0.1
+    clusters sample "$f" --protocol insertion --composition 3S3L --order all --runs 1000 --rate 0.1 --seed 1 \
+        --name protocol2-R0.1
+done
