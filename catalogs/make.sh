@@ -16,8 +16,10 @@ for name in lj12-6_jkr lj30-50_jkr; do
     echo "=== samples of $f"
     clusters sample "$f" --protocol quench --composition 3S3L --runs 10000 --seed 1 --name quench
     clusters sample "$f" --protocol basin-hopping --composition 3S3L --runs 20000 --seed 1 --name basin-hopping
-    clusters sample "$f" --protocol cooling --composition 3S3L --runs 10000 --rate 0.1 --boundary open --seed 1 \
-        --name protocol1-open-R0.1
-    clusters sample "$f" --protocol insertion --composition 3S3L --order all --runs 1000 --rate 0.1 --seed 1 \
-        --name protocol2-R0.1
+    clusters sample "$f" --protocol cooling --composition 3S3L --runs 10000 --rate 0.1 --t0 0.5 --boundary open \
+        --seed 1 --name protocol1-open-R0.1
+    clusters sample "$f" --protocol insertion --composition 3S3L --order all --runs 1000 --rate 0.1 --t0 0.5 \
+        --seed 1 --name protocol2-R0.1
+    clusters sample "$f" --protocol cooling --composition 3S3L --runs 10000 --rate 0.1 --t0 0.2 --boundary open \
+        --seed 1 --name protocol1-open-R0.1-T0.2
 done

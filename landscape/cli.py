@@ -85,7 +85,9 @@ def cmd_build(args) -> int:
     settings = GrowthSettings()
     out = args.out or default_path(potential)
     reuse = None
-    if os.path.exists(out):
+    if os.path.exists(out) and args.fresh:
+        read_catalog(out)  # --fresh replaces a catalogue, never some other file
+    if os.path.exists(out) and not args.fresh:
         existing = read_catalog(out)  # InputError if it is not a catalogue: never overwritten
         if existing.potential != potential or existing.settings != settings.as_dict():
             raise InputError(f"{out} holds a catalogue with other parameters ({existing.potential}); "
@@ -111,6 +113,9 @@ def cmd_build(args) -> int:
         print(format_table(COMPLETE_HEADERS, complete_rows))
     grown = sum(e.stats.get("minimisations", 0) for k, e in catalog.entries.items()
                 if reuse is None or k not in reuse.entries)
+    if reuse is not None and grown == 0:
+        print(f"\n{out} already held every requested composition: nothing grown "
+              "(use --fresh to grow again, or --out for a new file)")
     print(f"\nwrote {out}  ({potential.name()}, N <= {catalog.nmax}; "
           f"{grown} minimisations in {elapsed:.1f} s"
           f"{', reused ' + str(len(reuse.entries)) + ' compositions' if reuse else ''})")
@@ -617,6 +622,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores); never changes the result")
     b.add_argument("--out", default=None, help="catalogue path (default catalogs/<potential name>.h5)")
     b.add_argument("--quiet", action="store_true", help="no progress bar")
+    b.add_argument("--fresh", action="store_true",
+                   help="grow everything again and replace --out (its completeness results and samples are dropped)")
     b.add_argument("--complete", action="store_true", help="run the basin-hopping completeness check after growth")
     _add_hopping_options(b)
     b.set_defaults(func=cmd_build)
@@ -652,7 +659,7 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--packing", type=float, default=None,
                     help="area fraction of the random box / cell (default 0.3)")
     sm.add_argument("--rate", type=float, default=None, help="cooling/insertion: cooling rate R (default 0.1)")
-    sm.add_argument("--t0", type=float, default=None, help="cooling/insertion: initial temperature (default 0.5)")
+    sm.add_argument("--t0", type=float, default=None, help="cooling/insertion: initial temperature T0 (default 0.2)")
     sm.add_argument("--boundary", default="open", choices=["open", "closed"], help="cooling: open (default) or closed")
     sm.add_argument("--order", default=None, help="insertion: e.g. LLLSSS, random, or all (one sample per order)")
     sm.add_argument("--dt", type=float, default=None, help="time step (default 0.005)")

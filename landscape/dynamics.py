@@ -32,6 +32,12 @@ K_WALL = 100.0
 
 
 @njit(cache=True)
+def seed_numba(seed):
+    """Seed numba's own generator (np.random.seed from Python does not reach it)."""
+    np.random.seed(seed)
+
+
+@njit(cache=True)
 def wall_forces(x, species, diameters, side, k_wall, g):
     """Add the gradient of the harmonic walls of the cell [0, side]^2 into g; returns their energy."""
     u = 0.0

@@ -71,7 +71,7 @@ def class_counts(catalog: Catalog, out: str):
 SPECIES_COLOUR = {0: "#f4a259", 1: "#5b8e7d"}   # S orange, L green
 
 
-def draw_cluster(ax, cluster, potential, gap_threshold: float = 0.25, title: str | None = None):
+def draw_cluster(ax, cluster, potential, gap_threshold: float = 0.45, title: str | None = None):
     """Disks to scale (diameter sigma), contacts as solid lines, near gaps
     (0 < delta < gap_threshold, delta = D / r_infl - 1 of the pair) dashed."""
     from matplotlib.patches import Circle
@@ -109,8 +109,8 @@ def gallery(catalog: Catalog, entry: CompositionEntry, out: str, columns: int = 
     for ax, c in zip(axes.ravel(), entry.clusters):
         tag = {"hyperstatic": " H", "hypostatic": " P"}.get(c.contact_class, "")
         draw_cluster(ax, c, catalog.potential, title=f"{c.index}: U/N={c.energy_per_bubble:.4f}{tag}")
-    fig.suptitle(f"{entry.name}, {_title(catalog)}: {K} MS clusters (H hyperstatic; dashed: gaps "
-                 f"within 25% of contact)", fontsize=9)
+    fig.suptitle(f"{entry.name}, {_title(catalog)}: {K} MS clusters (H hyperstatic; dashed red: gaps "
+                 f"within 45% of the contact distance)", fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=130)
     plt.close(fig)

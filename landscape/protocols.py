@@ -32,7 +32,7 @@ from landscape.potential import Potential
 from landscape.sampling import Tally, box_side
 
 BLOCK = 250
-DEFAULTS = {"t0": 0.5, "rate": 0.1, "dt": 0.005, "gamma": 1.0, "packing": 0.3}
+DEFAULTS = {"t0": 0.2, "rate": 0.1, "dt": 0.005, "gamma": 1.0, "packing": 0.3}
 
 
 def all_orders(n_s: int, n_l: int) -> list[str]:

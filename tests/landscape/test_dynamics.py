@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from landscape.dynamics import langevin, total_energy
+from landscape.dynamics import langevin, seed_numba, total_energy
 from landscape.potential import Potential
 
 
@@ -33,7 +33,7 @@ def test_thermostat_holds_target_temperature(catalog_12_6):
     pot = Potential(12, 6)
     x, species = cluster_state(pot, catalog_12_6)
     v = np.zeros_like(x)
-    np.random.seed(7)
+    seed_numba(7)
     args = (species, *pot.tables(), pot.diameters, 6.0)   # closed cell keeps any evaporated bubble near
     x += 3.0
     langevin(x, v, *args, 0.1, 0.0, 4000, 0.005, 1.0)       # equilibrate at T = 0.1
@@ -42,13 +42,26 @@ def test_thermostat_holds_target_temperature(catalog_12_6):
     assert abs(measured - 0.1) < 0.01
 
 
-def test_cooling_ramp_ends_cold(catalog_12_6):
+def test_cooling_ramp_is_followed(catalog_12_6):
+    """Kinetic temperature, averaged over 20 replicas equilibrated at T0 = 0.5 and over
+    the first and the last tenth of a ramp from 0.5 to 0 at R = 0.1.  The kinetic
+    energy relaxes at rate 2 gamma, so it trails the ramp by about R / (2 gamma) = 0.05:
+    expected ~0.45 over the first tenth (target 0.475) and ~0.075 over the last
+    (target 0.025); asserted 0.45 +- 0.07 and below 0.12."""
     pot = Potential(12, 6)
-    x, species = cluster_state(pot, catalog_12_6)
-    np.random.seed(3)
-    v = np.random.normal(0, 0.5, x.shape)
-    args = (species, *pot.tables(), pot.diameters, 0.0)
-    langevin(x, v, *args, 0.5, 0.1, int(0.5 / (0.1 * 0.005)), 0.005, 1.0)
-    # kinetic energy relaxes at rate 2 gamma, so it trails a ramp of rate R by about
-    # R / (2 gamma) = 0.05: from T0 = 0.5 the run must end at least that cold
-    assert np.mean(v**2) < 0.06
+    steps = int(0.5 / (0.1 * 0.005))
+    tenth = steps // 10
+    start, end = [], []
+    for replica in range(20):
+        x, species = cluster_state(pot, catalog_12_6)
+        rng = np.random.default_rng(replica)
+        v = rng.normal(0, np.sqrt(0.5), x.shape)
+        seed_numba(replica)
+        args = (species, *pot.tables(), pot.diameters, 0.0)
+        langevin(x, v, *args, 0.5, 0.0, 2000, 0.005, 1.0)
+        start.append(langevin(x, v, *args, 0.5, 0.1, tenth, 0.005, 1.0))
+        t_mid = 0.5 - 0.1 * tenth * 0.005
+        langevin(x, v, *args, t_mid, 0.1, steps - 2 * tenth, 0.005, 1.0)
+        end.append(langevin(x, v, *args, 0.1 * tenth * 0.005, 0.1, tenth, 0.005, 1.0))
+    assert abs(np.mean(start) - 0.45) < 0.07
+    assert np.mean(end) < 0.12
