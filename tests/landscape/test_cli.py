@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 import h5py
+import numpy as np
 import pytest
 
 from landscape.cli import main
@@ -191,3 +192,19 @@ def test_cooling_insertion_fit_orders_probabilities_commands(capsys, tmp_path):
     code, _, err = run(capsys, "sample", str(path), "--protocol", "cooling", "--composition", "2S2L",
                        "--rate", "5", "--runs", "10")
     assert code == 2 and "--rate" in err
+
+
+def test_measured_cluster_csv_distance_and_closest_to(capsys, tmp_path):
+    from landscape.catalog import read_catalog
+    c = read_catalog(SHIPPED_12_6).entries[(3, 3)].clusters[6]
+    measured = tmp_path / "measured.csv"
+    # a 'measurement' in millimetres (sigma_LL = 2.5 mm), rotated and with the bubbles shuffled
+    theta = 0.4
+    R = [[np.cos(theta), -np.sin(theta)], [np.sin(theta), np.cos(theta)]]
+    rows = [("SL"[s], *(2.5 * (np.array(R) @ p))) for p, s in zip(c.positions, c.species)][::-1]
+    measured.write_text("species,x,y\n" + "".join(f"{s},{x},{y}\n" for s, x, y in rows))
+    code, out, _ = run(capsys, "distance", str(measured), f"{SHIPPED_12_6}:3S3L:7", "--scale", "0.4")
+    assert code == 0 and float(out.split()[3]) < 1e-6
+    code, out, _ = run(capsys, "compare", SHIPPED_12_6, "--closest-to", str(measured), "--scale", "0.4")
+    first = [line.split() for line in out.splitlines() if line.strip().startswith("1 ")][0]
+    assert code == 0 and first[1] == "7"
