@@ -80,8 +80,7 @@ def cmd_build(args) -> int:
     for a, b in compositions or []:
         if a + b > nmax:
             raise InputError(f"composition {a}S{b}L has N = {a + b} > --nmax {nmax}")
-    if args.workers is not None and args.workers < 1:
-        raise InputError(f"--workers must be at least 1, got {args.workers}")
+    workers = _workers(args)
     settings = GrowthSettings()
     out = args.out or default_path(potential)
     reuse = None
@@ -94,7 +93,7 @@ def cmd_build(args) -> int:
                              "choose another --out or remove it")
         reuse = existing
     start = time.perf_counter()
-    catalog = grow(potential, nmax, compositions, settings, args.workers, reuse=reuse,
+    catalog = grow(potential, nmax, compositions, settings, workers, reuse=reuse,
                    progress=not args.quiet and sys.stderr.isatty())
     if reuse is not None:
         for key, entry in reuse.entries.items():
@@ -103,7 +102,7 @@ def cmd_build(args) -> int:
     if args.complete:
         hopping = _hopping_settings(args)
         todo = [e for n in catalog.levels() for e in catalog.at(n) if e.clusters and not e.completeness]
-        complete_rows = run_completeness(catalog, todo, hopping, args.workers or os.cpu_count() or 1,
+        complete_rows = run_completeness(catalog, todo, hopping, workers,
                                          progress=not args.quiet and sys.stderr.isatty())
     write_catalog(catalog, out)
     elapsed = time.perf_counter() - start
