@@ -20,7 +20,8 @@ import multiprocessing
 import numpy as np
 
 from enumerate.sites import contact_sites, overlaps
-from landscape.cluster import Catalog, Cluster, CompositionEntry, empty_stats, index_minima
+from landscape.cluster import (Catalog, Cluster, CompositionEntry, empty_stats, fingerprint, index_minima,
+                               same_minimum)
 from landscape.composition import compositions_of, species_array
 from landscape.classify import relax
 from landscape.potential import Potential
@@ -75,16 +76,6 @@ def _grow_task(task):
 
 # ---------------------------------------------------------------- bookkeeping
 
-def _fingerprint(cluster: Cluster) -> np.ndarray:
-    """Sorted pair distances per species-pair type: invariant under rigid motions and relabelling."""
-    p, s = cluster.positions, cluster.species
-    diff = p[:, None, :] - p[None, :, :]
-    r = np.sqrt((diff**2).sum(-1))
-    i, j = np.triu_indices(len(s), 1)
-    kind = s[i] + s[j]
-    return np.concatenate([np.sort(r[i, j][kind == k]) for k in range(3)])
-
-
 class _Merger:
     """Collects minima of one composition by certificate, separating geometric variants."""
 
@@ -94,11 +85,11 @@ class _Merger:
         self.counts = {"duplicate": 0, "new": 0, "variant": 0, "ambiguous": 0}
 
     def add(self, cluster: Cluster, parent_ref: str):
-        fp = _fingerprint(cluster)
+        fp = fingerprint(cluster.positions, cluster.species)
         known = self.by_label.setdefault(cluster.certificate, [])
         for other, other_fp in known:
-            if (abs(other.energy - cluster.energy) < self.settings.energy_tol
-                    and np.max(np.abs(other_fp - fp)) < self.settings.geometry_tol):
+            if same_minimum(other.energy, other_fp, cluster.energy, fp,
+                            self.settings.energy_tol, self.settings.geometry_tol):
                 if parent_ref not in other.parents:
                     other.parents.append(parent_ref)
                 self.counts["duplicate"] += 1

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, asdict
 import numpy as np
 
 from landscape.classify import FRAGMENTED, KNOWN, NEW, UNSTABLE, Classifier
-from landscape.cluster import Cluster, CompositionEntry
+from landscape.cluster import Cluster, CompositionEntry, fingerprint, same_minimum
 from landscape.minimize import quench_batch
 from landscape.potential import Potential
 
@@ -49,10 +49,13 @@ class ChainResult:
     fragmented: int = 0
 
 
-def _position(found: list, cluster: Cluster, energy_tol: float) -> int:
-    """1-based position of the same minimum (certificate and energy) in found, else 0."""
+def _position(found: list, cluster: Cluster, energy_tol: float, geometry_tol: float) -> int:
+    """1-based position of the same minimum (certificate, then cluster.same_minimum) in found, else 0."""
+    fp = fingerprint(cluster.positions, cluster.species)
     for k, other in enumerate(found, start=1):
-        if other.certificate == cluster.certificate and abs(other.energy - cluster.energy) < energy_tol:
+        if other.certificate == cluster.certificate and same_minimum(
+                other.energy, fingerprint(other.positions, other.species), cluster.energy, fp,
+                energy_tol, geometry_tol):
             return k
     return 0
 
@@ -88,7 +91,7 @@ def run_chain(task) -> ChainResult:
             if outcome.kind == KNOWN:
                 key, state = (outcome.index, outcome.variant), outcome.index
             else:
-                k = _position(result.new_clusters, outcome.cluster, classifier.energy_tol)
+                k = _position(result.new_clusters, outcome.cluster, classifier.energy_tol, classifier.geometry_tol)
                 if k == 0:
                     outcome.cluster.found_by = "basin_hopping"
                     result.new_clusters.append(outcome.cluster)
@@ -135,13 +138,14 @@ def hop(entry: CompositionEntry, potential: Potential, catalog_settings: dict,
     else:
         results = [run_chain(t) for t in tasks]
     energy_tol = catalog_settings.get("energy_tol", 1e-7)
+    geometry_tol = catalog_settings.get("geometry_tol", 1e-5)
     first_seen: dict = {}
     new_clusters: list = []
     visits = np.zeros((hopping.chains, hopping.steps), dtype=np.int64)
     for c, r in enumerate(results):
         local_to_global = {}
         for k, cluster in enumerate(r.new_clusters, start=1):
-            g = _position(new_clusters, cluster, energy_tol)
+            g = _position(new_clusters, cluster, energy_tol, geometry_tol)
             if g == 0:
                 new_clusters.append(cluster)
                 g = len(new_clusters)

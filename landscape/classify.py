@@ -2,8 +2,8 @@
 
 `relax` is the one path from a starting configuration to an MS Cluster (used by
 growth, basin hopping and every sampling protocol).  `Classifier` looks a
-minimum up in one composition of a catalogue: by certificate, and by energy
-where a certificate has several minima (variants).
+minimum up in one composition of a catalogue: by certificate, then by
+cluster.same_minimum (energy and sorted pair distances), the rule growth uses.
 """
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from landscape.cluster import Cluster, CompositionEntry
+from landscape.cluster import Cluster, CompositionEntry, fingerprint, same_minimum
 from landscape.contacts import contact_matrix, is_connected
 from landscape.labels import canonical_form, certificate
 from landscape.minimize import minimize
@@ -58,9 +58,10 @@ class Classifier:
         self.gradient_tol = settings.get("gradient_tol", GRADIENT_TOL)
         self.zero_tol = settings.get("zero_tol", ZERO_TOL)
         self.energy_tol = settings.get("energy_tol", 1e-7)
-        self.by_label: dict[str, list[Cluster]] = {}
+        self.geometry_tol = settings.get("geometry_tol", 1e-5)
+        self.by_label: dict[str, list[tuple[Cluster, np.ndarray]]] = {}
         for c in entry.all_minima():
-            self.by_label.setdefault(c.certificate, []).append(c)
+            self.by_label.setdefault(c.certificate, []).append((c, fingerprint(c.positions, c.species)))
 
     def classify(self, x: np.ndarray, u: float, gmax: float, species: np.ndarray) -> Outcome:
         """Outcome of a minimised configuration x, shape (2N,), with energy u and max|grad| gmax."""
@@ -71,10 +72,13 @@ class Classifier:
         if not gmax < self.gradient_tol:
             return Outcome(UNSTABLE, energy=u, verdict="not_converged")
         label = certificate(adjacency, species)
-        for c in self.by_label.get(label, ()):
-            if abs(c.energy - u) < self.energy_tol:
-                # same label and energy as a catalogued MS minimum: it is that minimum
-                return Outcome(KNOWN, c.index, c.variant, u)
+        known = self.by_label.get(label, ())
+        if known:
+            fp = fingerprint(x.reshape(N, 2), species)
+            for c, c_fp in known:
+                if same_minimum(c.energy, c_fp, u, fp, self.energy_tol, self.geometry_tol):
+                    # the same minimum as a catalogued MS one (the same rule as growth's)
+                    return Outcome(KNOWN, c.index, c.variant, u)
         report = assess(x, species, self.potential, gmax, self.gradient_tol, self.zero_tol)
         if report.verdict == "disconnected":
             return Outcome(FRAGMENTED, energy=u, verdict=report.verdict)
