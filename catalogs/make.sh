@@ -5,7 +5,7 @@
 set -euo pipefail
 for spec in "12,6 jkr" "15,8 jkr" "20,10 jkr" "30,50 jkr" "12,6 cubic" "12,6 uniform"; do
     set -- $spec
-    clusters build --potential "$1" --mixing "$2" --quiet
+    clusters build --potential "$1" --mixing "$2" --quiet --fresh
 done
 for f in catalogs/lj*.h5; do
     echo "=== $f"
