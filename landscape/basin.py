@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, asdict
 
 import numpy as np
 
-from landscape.classify import FRAGMENTED, KNOWN, NEW, UNSTABLE, Classifier
+from landscape.classify import FRAGMENTED, KNOWN, UNSTABLE, Classifier
 from landscape.cluster import Cluster, CompositionEntry, fingerprint, same_minimum
 from landscape.minimize import quench_batch
 from landscape.potential import Potential

@@ -242,7 +242,7 @@ def run_completeness(catalog, entries, hopping, workers, progress=False) -> list
     for entry in entries:
         report = hop(entry, catalog.potential, catalog.settings, hopping, workers)
         known_clusters = {k[0] for k in report.visited_known}
-        new = [c for c in report.new_clusters]
+        new = report.new_clusters
         new_labels = {c.certificate for c in new}
         catalogued_labels = {c.certificate for c in entry.all_minima()}
         n_new_clusters = len(new_labels - catalogued_labels)

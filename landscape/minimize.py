@@ -316,10 +316,8 @@ def minimize(x0, species, sigma, eps, r_cut, m, n, gtol=1e-10, max_iter=5000, ma
     u = 0.0
     gmax = np.inf
     status = STALLED
-    for attempt in range(3):
-        # after a stalled Newton round, L-BFGS must walk the soft valley itself
-        tol = coarse
-        x, u, gmax, it, status = lbfgs(x, species, sigma, eps, r_cut, m, n, tol, max_iter, max_step)
+    for _ in range(3):
+        x, u, gmax, it, status = lbfgs(x, species, sigma, eps, r_cut, m, n, coarse, max_iter, max_step)
         total += it
         if status == MAX_ITERATIONS:
             break

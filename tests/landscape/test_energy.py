@@ -26,17 +26,22 @@ def spread_configuration(potential, rng, n=5):
             return x, species
 
 
+def central_difference(f, x, h=1e-6):
+    """d f / d x_k by central differences, stacked along the last axis."""
+    columns = []
+    for k in range(x.size):
+        e = np.zeros_like(x)
+        e[k] = h
+        columns.append((np.asarray(f(x + e)) - np.asarray(f(x - e))) / (2 * h))
+    return np.stack(columns, axis=-1)
+
+
 @pytest.mark.parametrize("mn,mixing", list(itertools.product(POTENTIALS, MIXINGS)))
 def test_gradient_matches_finite_differences(mn, mixing, rng):
     pot = Potential(*mn, mixing)
     x, species = spread_configuration(pot, rng)
     g = gradient(x, species, *pot.tables())
-    h = 1e-6
-    fd = np.empty_like(x)
-    for k in range(x.size):
-        e = np.zeros_like(x)
-        e[k] = h
-        fd[k] = (energy(x + e, species, *pot.tables()) - energy(x - e, species, *pot.tables())) / (2 * h)
+    fd = central_difference(lambda y: energy(y, species, *pot.tables()), x)
     scale = max(1.0, np.abs(g).max())
     assert np.abs(g - fd).max() < 1e-6 * scale
 
@@ -46,12 +51,7 @@ def test_hessian_matches_finite_differences(mn, mixing, rng):
     pot = Potential(*mn, mixing)
     x, species = spread_configuration(pot, rng)
     H = hessian(x, species, *pot.tables())
-    h = 1e-6
-    fd = np.empty_like(H)
-    for k in range(x.size):
-        e = np.zeros_like(x)
-        e[k] = h
-        fd[:, k] = (gradient(x + e, species, *pot.tables()) - gradient(x - e, species, *pot.tables())) / (2 * h)
+    fd = central_difference(lambda y: gradient(y, species, *pot.tables()), x)
     scale = max(1.0, np.abs(H).max())
     assert np.allclose(H, H.T)
     assert np.abs(H - fd).max() < 1e-5 * scale

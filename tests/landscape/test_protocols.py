@@ -1,5 +1,4 @@
 import numpy as np
-import pytest
 
 from landscape.protocols import all_orders, fit_order_weights, sample_protocol
 
