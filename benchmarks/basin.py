@@ -12,7 +12,8 @@ import argparse
 import os
 import time
 
-from landscape.basin import HoppingSettings, hop
+from landscape.basin import hop
+from landscape.settings import HoppingSettings
 from landscape.catalog import read_catalog
 
 

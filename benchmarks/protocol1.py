@@ -10,6 +10,7 @@ import time
 from landscape.catalog import read_catalog
 from landscape.potential import Potential, parse_exponents
 from landscape.protocols import sample_protocol
+from landscape.settings import CoolingSettings
 
 
 def main():
@@ -21,7 +22,7 @@ def main():
     catalog = read_catalog(f"catalogs/{potential.name()}.h5")
     entry = catalog.entries[(3, 3)]
     # compile / load the kernels first
-    sample_protocol(entry, potential, catalog.settings, "cooling", 4, 0, "warm", workers=1)
+    sample_protocol(entry, potential, catalog.settings, CoolingSettings(), 4, 0, "warm", workers=1)
     print(f"# protocol 1, 3S3L, LJ({args.potential}) {potential.mixing}, open boundaries, T0 = 0.2, dt = 0.005")
     print(f"{'rate':>6} {'workers':>7} {'runs':>6} {'MD steps/run':>12} {'wall s':>8} {'runs/s':>8} "
           f"{'10k runs s':>10} {'classified':>10}")
@@ -29,8 +30,8 @@ def main():
         runs = args.runs if rate == 0.1 else max(1000, args.runs // 2)  # >= 4 blocks of 250: both cores busy
         for workers in (1, 2):
             t = time.perf_counter()
-            s = sample_protocol(entry, potential, catalog.settings, "cooling", runs, 1, "bench", workers=workers,
-                                rate=rate)
+            s = sample_protocol(entry, potential, catalog.settings, CoolingSettings(rate=rate), runs, 1, "bench",
+                                workers=workers)
             wall = time.perf_counter() - t
             steps = int(round(0.2 / (rate * 0.005)))
             print(f"{rate:>6} {workers:>7} {runs:>6} {steps:>12} {wall:8.2f} {runs / wall:8.0f} "

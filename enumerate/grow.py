@@ -12,61 +12,47 @@ in a fixed order, and each candidate is minimised independently.
 """
 from __future__ import annotations
 
-import os
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, asdict
-import multiprocessing
+from dataclasses import dataclass
 
 import numpy as np
 
 from enumerate.sites import contact_sites, overlaps
-from landscape.cluster import (Catalog, Cluster, CompositionEntry, empty_stats, fingerprint, index_minima,
-                               same_minimum)
-from landscape.composition import compositions_of, species_array
 from landscape.classify import relax
+from landscape.cluster import Catalog, Cluster, CompositionEntry, empty_stats, index_minima
+from landscape.composition import compositions_of, species_array
+from landscape.errors import InputError
+from landscape.minima_index import MinimaIndex
+from landscape.parallel import Pool
 from landscape.potential import Potential
-from landscape.stability import GRADIENT_TOL, ZERO_TOL
+from landscape.settings import GrowthSettings
 
 
 @dataclass(frozen=True)
-class GrowthSettings:
-    """Every numerical choice of the growth; all recorded in the catalogue."""
+class GrowTask:
+    """Every candidate from one parent minimum and one added species."""
 
-    overlap_factor: float = 0.9        # site rejected if closer than this * r_m to a bubble
-    single_directions: int = 6         # single-contact sites per bubble
-    gradient_tol: float = GRADIENT_TOL
-    zero_tol: float = ZERO_TOL
-    max_iterations: int = 10000        # L-BFGS iterations per minimisation
-    max_step: float = 0.1              # largest bubble displacement per step, sigma_LL
-    energy_tol: float = 1e-7           # same minimum: |dU| below this ...
-    geometry_tol: float = 1e-5         # ... and sorted pair distances within this
-
-    def as_dict(self) -> dict:
-        return asdict(self)
+    positions: np.ndarray      # (N-1, 2) the parent, canonical geometry
+    species: np.ndarray        # (N-1,)
+    new_species: int           # 0 = S, 1 = L
+    potential: Potential
+    settings: GrowthSettings
 
 
-# ---------------------------------------------------------------- one minimum
-
-def _relax(x0: np.ndarray, species: np.ndarray, potential: Potential, settings: GrowthSettings):
-    return relax(x0, species, potential, settings.gradient_tol, settings.zero_tol,
-                 settings.max_iterations, settings.max_step)
-
-
-def _grow_task(task):
-    """Worker: every candidate from one parent and one added species."""
-    positions, species, new_species, potential, settings = task
+def grow_from_parent(task: GrowTask):
+    """Worker: (rejection counts, MS clusters found) for one parent and one added species."""
+    positions, species, potential, settings = task.positions, task.species, task.potential, task.settings
     r_min = potential.r_min
     counts = empty_stats()
     found = []
-    child_species = np.append(species, new_species).astype(np.int64)
-    for site in contact_sites(positions, species, new_species, r_min, settings.single_directions):
+    child_species = np.append(species, task.new_species).astype(np.int64)
+    for site in contact_sites(positions, species, task.new_species, r_min, settings.single_directions):
         counts["candidates"] += 1
-        if overlaps(site, positions, species, new_species, r_min, settings.overlap_factor):
+        if overlaps(site, positions, species, task.new_species, r_min, settings.overlap_factor):
             counts["overlap"] += 1
             continue
         counts["minimisations"] += 1
         x0 = np.concatenate([positions.ravel(), site])
-        verdict, cluster = _relax(x0, child_species, potential, settings)
+        verdict, cluster = relax(x0, child_species, potential, settings.minimiser)
         if cluster is None:
             counts[verdict] += 1
         else:
@@ -77,31 +63,28 @@ def _grow_task(task):
 # ---------------------------------------------------------------- bookkeeping
 
 class _Merger:
-    """Collects minima of one composition by certificate, separating geometric variants."""
+    """Collects the minima of one composition, separating geometric variants."""
 
     def __init__(self, settings: GrowthSettings):
-        self.settings = settings
-        self.by_label: dict[str, list[tuple[Cluster, np.ndarray]]] = {}
+        self.index = MinimaIndex.of((), settings)
         self.counts = {"duplicate": 0, "new": 0, "variant": 0, "ambiguous": 0}
 
     def add(self, cluster: Cluster, parent_ref: str):
-        fp = fingerprint(cluster.positions, cluster.species)
-        known = self.by_label.setdefault(cluster.certificate, [])
-        for other, other_fp in known:
-            if same_minimum(other.energy, other_fp, cluster.energy, fp,
-                            self.settings.energy_tol, self.settings.geometry_tol):
-                if parent_ref not in other.parents:
-                    other.parents.append(parent_ref)
-                self.counts["duplicate"] += 1
-                return
+        had_label = self.index.has_label(cluster.certificate)
+        k, added = self.index.add(cluster)
+        if not added:
+            other = self.index.items[k]
+            if parent_ref not in other.parents:
+                other.parents.append(parent_ref)
+            self.counts["duplicate"] += 1
+            return
         cluster.parents = [parent_ref]
-        self.counts["new" if not known else "variant"] += 1
+        self.counts["variant" if had_label else "new"] += 1
         self.counts["ambiguous"] += int(cluster.ambiguous)
-        known.append((cluster, fp))
 
     def entry(self, n_s: int, n_l: int, stats: dict) -> CompositionEntry:
         entry = CompositionEntry(n_s, n_l, stats=stats)
-        entry.clusters, entry.variants = index_minima([c for known in self.by_label.values() for c, _ in known])
+        entry.clusters, entry.variants = index_minima(self.index.grouped())
         return entry
 
 
@@ -110,7 +93,7 @@ class _Merger:
 def dimer(n_s: int, n_l: int, potential: Potential, settings: GrowthSettings) -> CompositionEntry:
     species = species_array(n_s, n_l)
     x0 = np.array([0.0, 0.0, potential.r_min[species[0], species[1]], 0.0])
-    verdict, cluster = _relax(x0, species, potential, settings)
+    verdict, cluster = relax(x0, species, potential, settings.minimiser)
     merger = _Merger(settings)
     stats = empty_stats()
     stats["candidates"] = stats["minimisations"] = 1
@@ -138,67 +121,59 @@ def needed_compositions(nmax: int, requested: list[tuple[int, int]] | None) -> d
     return {n: sorted(c, key=lambda c: -c[0]) for n, c in need.items()}
 
 
-def _executor(workers: int):
-    if workers <= 1:
-        return None
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"))
-
-
 def grow(potential: Potential, nmax: int = 7, compositions: list[tuple[int, int]] | None = None,
          settings: GrowthSettings | None = None, workers: int | None = None,
          reuse: Catalog | None = None, progress: bool = False) -> Catalog:
     """Build the catalogue of every MS cluster up to size nmax.
 
     reuse: an earlier catalogue with the same potential and settings; its
-    compositions are taken as they are instead of being grown again.
+    compositions are taken as they are instead of being grown again, and the
+    result holds every composition of it (those outside the plan too).
     """
     settings = settings or GrowthSettings()
-    workers = workers or os.cpu_count() or 1
-    catalog = Catalog(potential, settings.as_dict())
+    if reuse is not None and (reuse.potential != potential or reuse.settings != settings):
+        raise InputError(f"cannot extend a catalogue of other parameters ({reuse.potential})")
+    catalog = Catalog(potential, settings)
     plan = needed_compositions(nmax, compositions)
     reused = reuse.entries if reuse is not None else {}
     bar = None
     if progress:
         from tqdm import tqdm
         bar = tqdm(total=sum(len(c) for c in plan.values()), unit="composition", desc="growing", leave=False)
-    pool = _executor(workers)
     try:
-        for n in range(2, nmax + 1):
-            for n_s, n_l in plan[n]:
-                if (n_s, n_l) in reused:
-                    catalog.entries[(n_s, n_l)] = reused[(n_s, n_l)]
-                elif n == 2:
-                    catalog.entries[(n_s, n_l)] = dimer(n_s, n_l, potential, settings)
-                else:
-                    catalog.entries[(n_s, n_l)] = _grow_composition(catalog, n_s, n_l, potential, settings, pool)
-                if bar is not None:
-                    bar.set_postfix_str(f"N={n} {n_s}S{n_l}L: {len(catalog.entries[(n_s, n_l)].clusters)}")
-                    bar.update()
+        with Pool(workers) as pool:
+            for n in range(2, nmax + 1):
+                for n_s, n_l in plan[n]:
+                    if (n_s, n_l) in reused:
+                        catalog.entries[(n_s, n_l)] = reused[(n_s, n_l)]
+                    elif n == 2:
+                        catalog.entries[(n_s, n_l)] = dimer(n_s, n_l, potential, settings)
+                    else:
+                        catalog.entries[(n_s, n_l)] = _grow_composition(catalog, n_s, n_l, potential, settings, pool)
+                    if bar is not None:
+                        bar.set_postfix_str(f"N={n} {n_s}S{n_l}L: {len(catalog.entries[(n_s, n_l)].clusters)}")
+                        bar.update()
     finally:
-        if pool is not None:
-            pool.shutdown()
         if bar is not None:
             bar.close()
+    for key, entry in reused.items():
+        catalog.entries.setdefault(key, entry)
     return catalog
 
 
 def _grow_composition(catalog: Catalog, n_s: int, n_l: int, potential: Potential,
-                      settings: GrowthSettings, pool) -> CompositionEntry:
+                      settings: GrowthSettings, pool: Pool) -> CompositionEntry:
     tasks, refs = [], []
     for parent_key, new_species in (((n_s - 1, n_l), 0), ((n_s, n_l - 1), 1)):
         parent = catalog.entries.get(parent_key)
         if parent is None:
             continue
         for p in parent.all_minima():
-            tasks.append((p.positions, p.species, new_species, potential, settings))
+            tasks.append(GrowTask(p.positions, p.species, new_species, potential, settings))
             refs.append(p.ref)
-    if pool is None:
-        results = map(_grow_task, tasks)
-    else:
-        results = pool.map(_grow_task, tasks, chunksize=max(1, len(tasks) // 32))
     stats = empty_stats()
     merger = _Merger(settings)
-    for ref, (counts, found) in zip(refs, results):
+    for ref, (counts, found) in zip(refs, pool.map(grow_from_parent, tasks)):
         for k, v in counts.items():
             stats[k] += v
         for cluster in found:

@@ -14,30 +14,29 @@ number of chains but never on the number of worker processes.
 """
 from __future__ import annotations
 
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field, asdict
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from landscape.classify import FRAGMENTED, KNOWN, UNSTABLE, Classifier
-from landscape.cluster import Cluster, CompositionEntry, fingerprint, same_minimum
-from landscape.minimize import quench_batch
+from landscape.cluster import CompositionEntry
+from landscape.minima_index import MinimaIndex
+from landscape.parallel import Pool
 from landscape.potential import Potential
+from landscape.settings import GrowthSettings, HoppingSettings
 
 
 @dataclass(frozen=True)
-class HoppingSettings:
-    steps: int = 2000                # steps per chain
-    chains: int = 8
-    step_size: float = 0.35          # sigma_LL
-    temperature: float = 0.3         # eps_LL
-    swap_probability: float = 0.1
-    pull: float = 0.02               # centroid pull before the tight minimisation; 0 = none
-    seed: int = 0
+class ChainTask:
+    """One basin-hopping chain: its number (which fixes its seed) and its start."""
 
-    def as_dict(self) -> dict:
-        return asdict(self)
+    classifier: Classifier
+    hopping: HoppingSettings
+    chain: int
+    start_positions: np.ndarray    # (N, 2)
+    species: np.ndarray            # (N,)
+    start_energy: float
+    start_index: int
 
 
 @dataclass
@@ -49,29 +48,16 @@ class ChainResult:
     fragmented: int = 0
 
 
-def _position(found: list, cluster: Cluster, energy_tol: float, geometry_tol: float) -> int:
-    """1-based position of the same minimum (certificate, then cluster.same_minimum) in found, else 0."""
-    fp = fingerprint(cluster.positions, cluster.species)
-    for k, other in enumerate(found, start=1):
-        if other.certificate == cluster.certificate and same_minimum(
-                other.energy, fingerprint(other.positions, other.species), cluster.energy, fp,
-                energy_tol, geometry_tol):
-            return k
-    return 0
-
-
-def run_chain(task) -> ChainResult:
-    entry, potential, catalog_settings, hopping, chain, start = task
-    seed_seq = np.random.SeedSequence(hopping.seed).spawn(hopping.chains)[chain]
+def run_chain(task: ChainTask) -> ChainResult:
+    hopping, classifier = task.hopping, task.classifier
+    seed_seq = np.random.SeedSequence(hopping.seed).spawn(hopping.chains)[task.chain]
     rng = np.random.default_rng(seed_seq)
-    classifier = Classifier(entry, potential, catalog_settings)
-    tables = potential.tables()
-    gtol = classifier.gradient_tol
-    species = start.species.copy()
-    x = start.positions.ravel().copy()
-    u = start.energy
-    current = start.index
+    species = task.species.copy()
+    x = task.start_positions.ravel().copy()
+    u = task.start_energy
+    current = task.start_index
     result = ChainResult(np.zeros(hopping.steps, dtype=np.int64))
+    found = MinimaIndex(classifier.settings.energy_tol, classifier.settings.geometry_tol)
     small = np.nonzero(species == 0)[0]
     large = np.nonzero(species == 1)[0]
     for step in range(hopping.steps):
@@ -81,7 +67,7 @@ def run_chain(task) -> ChainResult:
             y[2 * i:2 * i + 2], y[2 * j:2 * j + 2] = x[2 * j:2 * j + 2].copy(), x[2 * i:2 * i + 2].copy()
         else:
             y += rng.normal(0.0, hopping.step_size, y.shape)
-        xs, us, gs, _ = quench_batch(y[None, :], species, *tables, gtol, 10000, 0.1, hopping.pull)
+        xs, us, gs = classifier.quench(y[None, :], species, hopping.pull)
         outcome = classifier.classify(xs[0], us[0], gs[0], species)
         if outcome.kind == UNSTABLE:
             result.unstable += 1
@@ -91,17 +77,17 @@ def run_chain(task) -> ChainResult:
             if outcome.kind == KNOWN:
                 key, state = (outcome.index, outcome.variant), outcome.index
             else:
-                k = _position(result.new_clusters, outcome.cluster, classifier.energy_tol, classifier.geometry_tol)
-                if k == 0:
+                position, added = found.add(outcome.cluster)
+                if added:
                     outcome.cluster.found_by = "basin_hopping"
-                    result.new_clusters.append(outcome.cluster)
-                    k = len(result.new_clusters)
+                k = position + 1
                 key, state = ("new", k), -k
             result.first_seen.setdefault(key, step + 1)
             du = us[0] - u
             if du <= 0.0 or rng.random() < np.exp(-du / hopping.temperature):
                 x, u, current = xs[0], us[0], state
         result.visits[step] = current
+    result.new_clusters = found.items
     return result
 
 
@@ -126,35 +112,28 @@ class HoppingReport:
         return max(self.first_seen.values(), default=0)
 
 
-def hop(entry: CompositionEntry, potential: Potential, catalog_settings: dict,
+def hop(entry: CompositionEntry, potential: Potential, settings: GrowthSettings,
         hopping: HoppingSettings, workers: int = 1) -> HoppingReport:
-    """Run every chain of one composition and merge them in chain order."""
+    """Run every chain of one composition and merge them in chain order.
+    settings: the catalogue's (minimiser, MS test, same-minimum rule)."""
+    classifier = Classifier.for_entry(entry, potential, settings)
     starts = entry.clusters
-    tasks = [(entry, potential, catalog_settings, hopping, c, starts[c % len(starts)])
-             for c in range(hopping.chains)]
-    if workers > 1 and hopping.chains > 1:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork")) as pool:
-            results = list(pool.map(run_chain, tasks))
-    else:
-        results = [run_chain(t) for t in tasks]
-    energy_tol = catalog_settings.get("energy_tol", 1e-7)
-    geometry_tol = catalog_settings.get("geometry_tol", 1e-5)
+    tasks = []
+    for c in range(hopping.chains):
+        s = starts[c % len(starts)]
+        tasks.append(ChainTask(classifier, hopping, c, s.positions, s.species, s.energy, s.index))
+    with Pool(workers) as pool:
+        results = list(pool.map(run_chain, tasks, chunksize=1))
+    merged = MinimaIndex(settings.energy_tol, settings.geometry_tol)
     first_seen: dict = {}
-    new_clusters: list = []
     visits = np.zeros((hopping.chains, hopping.steps), dtype=np.int64)
     for c, r in enumerate(results):
-        local_to_global = {}
-        for k, cluster in enumerate(r.new_clusters, start=1):
-            g = _position(new_clusters, cluster, energy_tol, geometry_tol)
-            if g == 0:
-                new_clusters.append(cluster)
-                g = len(new_clusters)
-            local_to_global[k] = g
+        local_to_global = {k: merged.add(cluster)[0] + 1 for k, cluster in enumerate(r.new_clusters, start=1)}
         visits[c] = [-local_to_global[-v] if v < 0 else v for v in r.visits]
         for key, step in r.first_seen.items():
             if key[0] == "new":
                 key = ("new", local_to_global[key[1]])
             first_seen[key] = min(step, first_seen.get(key, step))
-    return HoppingReport(hopping, visits, first_seen, new_clusters,
+    return HoppingReport(hopping, visits, first_seen, merged.items,
                          sum(r.unstable for r in results), sum(r.fragmented for r in results),
                          len(entry.all_minima()))

@@ -39,6 +39,7 @@ from landscape.contacts import CONTACT_RULE
 from landscape.errors import InputError
 from landscape.labels import CANONICAL_GEOMETRY_RULE
 from landscape.potential import Potential
+from landscape.settings import GrowthSettings
 
 FORMAT = "bubble-clusters catalogue"
 FORMAT_VERSION = 1
@@ -134,7 +135,7 @@ def write_catalog(catalog: Catalog, path: str) -> None:
             a["index_rule"] = INDEX_RULE
             a["species_codes"] = "0 = S (small), 1 = L (large)"
             a["units"] = "energy eps_LL, length sigma_LL (sigma_L = 1), mass 1, k_B = 1"
-            for key, value in catalog.settings.items():
+            for key, value in catalog.settings.as_dict().items():
                 a[f"growth_{key}"] = value
             a["nmax"] = catalog.nmax
             for entry in sorted(catalog.entries.values(), key=lambda e: (e.n, -e.n_s)):
@@ -172,7 +173,8 @@ def read_catalog(path: str) -> Catalog:
             cutoff = float(a["cutoff"])
             potential = Potential(float(a["potential_m"]), float(a["potential_n"]), _text(a["mixing"]),
                                   float(a["ratio"]), math.inf if math.isinf(cutoff) else cutoff)
-            settings = {k[len("growth_"):]: _plain(v) for k, v in a.items() if k.startswith("growth_")}
+            settings = GrowthSettings.from_dict({k[len("growth_"):]: _plain(v) for k, v in a.items()
+                                                 if k.startswith("growth_")})
             catalog = Catalog(potential, settings, meta={"created": _text(a["created"]),
                                                          "package_version": _text(a["package_version"])})
             for level in f.values():

@@ -2,8 +2,9 @@
 
 `relax` is the one path from a starting configuration to an MS Cluster (used by
 growth, basin hopping and every sampling protocol).  `Classifier` looks a
-minimum up in one composition of a catalogue: by certificate, then by
-cluster.same_minimum (energy and sorted pair distances), the rule growth uses.
+minimum up in one composition of a catalogue through its MinimaIndex (the
+same-minimum rule growth uses), minimising and testing with the settings the
+catalogue was grown with.
 """
 from __future__ import annotations
 
@@ -11,12 +12,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from landscape.cluster import Cluster, CompositionEntry, fingerprint, same_minimum
+from landscape.cluster import Cluster, CompositionEntry
 from landscape.contacts import contact_matrix, is_connected
 from landscape.labels import canonical_form, certificate
-from landscape.minimize import minimize
+from landscape.minima_index import MinimaIndex
+from landscape.minimize import minimize, quench_batch
 from landscape.potential import Potential
-from landscape.stability import GRADIENT_TOL, STABLE, ZERO_TOL, assess
+from landscape.settings import GrowthSettings, MinimiserSettings
+from landscape.stability import STABLE, assess
 
 # outcome kinds of Classifier.classify
 KNOWN, NEW, FRAGMENTED, UNSTABLE = "known", "new", "fragmented", "unstable"
@@ -30,11 +33,11 @@ def cluster_from_minimum(x: np.ndarray, u: float, gmax: float, species: np.ndarr
                    report.n_contacts, report.contact_class, report.eigenvalues, float(gmax), report.ambiguous)
 
 
-def relax(x0: np.ndarray, species: np.ndarray, potential: Potential, gradient_tol: float = GRADIENT_TOL,
-          zero_tol: float = ZERO_TOL, max_iterations: int = 10000, max_step: float = 0.1):
+def relax(x0: np.ndarray, species: np.ndarray, potential: Potential, settings: MinimiserSettings):
     """Minimise x0, shape (2N,), and judge it.  Returns (verdict, Cluster or None)."""
-    x, u, gmax, _, _ = minimize(x0, species, *potential.tables(), gradient_tol, max_iterations, max_step)
-    report = assess(x, species, potential, gmax, gradient_tol, zero_tol)
+    x, u, gmax, _, _ = minimize(x0, species, *potential.tables(), settings.gradient_tol, settings.max_iterations,
+                                settings.max_step)
+    report = assess(x, species, potential, gmax, settings)
     if report.verdict != STABLE:
         return report.verdict, None
     return STABLE, cluster_from_minimum(x, u, gmax, species, report)
@@ -51,17 +54,31 @@ class Outcome:
 
 
 class Classifier:
-    """Looks minima up in one composition of a catalogue."""
+    """Looks minima up in one composition of a catalogue.
 
-    def __init__(self, entry: CompositionEntry, potential: Potential, settings: dict):
+    index: the composition's minima (representatives and variants); n_clusters: how many
+    clusters (representatives) it has; settings: the catalogue's GrowthSettings
+    (minimiser, MS test and same-minimum tolerances)."""
+
+    def __init__(self, index: MinimaIndex, n_clusters: int, potential: Potential, settings: GrowthSettings):
+        self.index = index
+        self.n_clusters = n_clusters
         self.potential = potential
-        self.gradient_tol = settings.get("gradient_tol", GRADIENT_TOL)
-        self.zero_tol = settings.get("zero_tol", ZERO_TOL)
-        self.energy_tol = settings.get("energy_tol", 1e-7)
-        self.geometry_tol = settings.get("geometry_tol", 1e-5)
-        self.by_label: dict[str, list[tuple[Cluster, np.ndarray]]] = {}
-        for c in entry.all_minima():
-            self.by_label.setdefault(c.certificate, []).append((c, fingerprint(c.positions, c.species)))
+        self.settings = settings
+        self.minimiser = settings.minimiser
+        self.gradient_tol = settings.gradient_tol
+
+    @classmethod
+    def for_entry(cls, entry: CompositionEntry, potential: Potential, settings: GrowthSettings) -> "Classifier":
+        return cls(MinimaIndex.of(entry.all_minima(), settings), len(entry.clusters), potential, settings)
+
+    def quench(self, starts: np.ndarray, species: np.ndarray, pull: float = 0.0):
+        """Minimise starts, shape (M, 2N), with the catalogue's minimiser (first descent with the
+        centroid pull when pull > 0).  Returns (x (M, 2N), U (M,), max|grad| (M,))."""
+        m = self.minimiser
+        xs, us, gs, _ = quench_batch(starts, species, *self.potential.tables(), m.gradient_tol, m.max_iterations,
+                                     m.max_step, pull)
+        return xs, us, gs
 
     def classify(self, x: np.ndarray, u: float, gmax: float, species: np.ndarray) -> Outcome:
         """Outcome of a minimised configuration x, shape (2N,), with energy u and max|grad| gmax."""
@@ -72,14 +89,13 @@ class Classifier:
         if not gmax < self.gradient_tol:
             return Outcome(UNSTABLE, energy=u, verdict="not_converged")
         label = certificate(adjacency, species)
-        known = self.by_label.get(label, ())
-        if known:
-            fp = fingerprint(x.reshape(N, 2), species)
-            for c, c_fp in known:
-                if same_minimum(c.energy, c_fp, u, fp, self.energy_tol, self.geometry_tol):
-                    # the same minimum as a catalogued MS one (the same rule as growth's)
-                    return Outcome(KNOWN, c.index, c.variant, u)
-        report = assess(x, species, self.potential, gmax, self.gradient_tol, self.zero_tol)
+        if self.index.has_label(label):
+            k = self.index.find(label, u, x.reshape(N, 2), species)
+            if k >= 0:
+                # the same minimum as a catalogued MS one (the same rule as growth's)
+                c = self.index.items[k]
+                return Outcome(KNOWN, c.index, c.variant, u)
+        report = assess(x, species, self.potential, gmax, self.minimiser)
         if report.verdict == "disconnected":
             return Outcome(FRAGMENTED, energy=u, verdict=report.verdict)
         if report.verdict != STABLE:

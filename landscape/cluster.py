@@ -7,27 +7,10 @@ import numpy as np
 
 from landscape.composition import composition_name
 from landscape.potential import Potential
+from landscape.settings import GrowthSettings
 
 STAT_KEYS = ("candidates", "overlap", "minimisations", "not_converged", "not_converged_soft", "saddle", "marginal",
              "disconnected", "duplicate", "new", "variant", "ambiguous")
-
-
-def fingerprint(positions: np.ndarray, species: np.ndarray) -> np.ndarray:
-    """Sorted pair distances per species-pair type (SS, SL, LL): invariant under rigid
-    motions, mirror images and relabelling.  positions (N, 2), species (N,)."""
-    diff = positions[:, None, :] - positions[None, :, :]
-    r = np.sqrt((diff**2).sum(-1))
-    i, j = np.triu_indices(len(species), 1)
-    kind = species[i] + species[j]
-    return np.concatenate([np.sort(r[i, j][kind == k]) for k in range(3)])
-
-
-def same_minimum(energy_a: float, fingerprint_a: np.ndarray, energy_b: float, fingerprint_b: np.ndarray,
-                 energy_tol: float, geometry_tol: float) -> bool:
-    """Two minima with one certificate are the same minimum iff their energies agree
-    within energy_tol and their fingerprints within geometry_tol (else: variants)."""
-    return (abs(energy_a - energy_b) < energy_tol
-            and float(np.max(np.abs(fingerprint_a - fingerprint_b))) < geometry_tol)
 
 
 def empty_stats() -> dict:
@@ -145,8 +128,11 @@ class CompositionEntry:
 
 @dataclass
 class Catalog:
+    """Every composition of one potential, grown with `settings` (which also fix the
+    minimiser and the same-minimum rule of everything done against the catalogue)."""
+
     potential: Potential
-    settings: dict
+    settings: GrowthSettings
     entries: dict = field(default_factory=dict)   # (n_s, n_l) -> CompositionEntry
     meta: dict = field(default_factory=dict)
 

@@ -75,3 +75,16 @@ def compare_entries(a: CompositionEntry, b: CompositionEntry, threshold: float =
     order = {SAME: 0, CHANGED: 1, ONLY_A: 2, ONLY_B: 3}
     matches.sort(key=lambda m: (order[m.status], m.index_a or 0, m.index_b or 0))
     return matches
+
+
+def contact_names(pairs: list, entry: CompositionEntry) -> str:
+    """Contacts (i, j) in stored order as 'S0-L3 ...' (species letter, stored position)."""
+    species = entry.clusters[0].species
+    return " ".join(f"{'SL'[species[i]]}{i}-{'SL'[species[j]]}{j}" for i, j in pairs)
+
+
+def rank_by_distance(positions: np.ndarray, species: np.ndarray, entry: CompositionEntry) -> list:
+    """Every cluster of the entry with its Delta R to a given configuration (positions (N, 2),
+    species (N,)), nearest first: [(delta_r, Cluster), ...]."""
+    ranked = [(align(positions, species, c.positions, c.species).distance, c) for c in entry.clusters]
+    return sorted(ranked, key=lambda t: t[0])

@@ -8,6 +8,8 @@ import numpy as np
 from landscape.errors import InputError
 from landscape.potential import S, L
 
+NMAX_LIMIT = 10   # the largest cluster size any command accepts
+
 _PATTERN = re.compile(r"^\s*(\d+)\s*S\s*(\d+)\s*L\s*$", re.IGNORECASE)
 
 

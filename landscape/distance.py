@@ -77,32 +77,3 @@ def align(a: np.ndarray, species_a: np.ndarray, b: np.ndarray, species_b: np.nda
 def delta_r(a, species_a, b, species_b) -> float:
     """Delta R in sigma_LL."""
     return align(a, species_a, b, species_b).distance
-
-
-def read_coordinates(path: str, scale: float = 1.0):
-    """A measured cluster: CSV rows 'species,x,y' (species S or L; a header line is allowed).
-    Returns (positions (N, 2) * scale, species (N,))."""
-    species, xy = [], []
-    try:
-        with open(path) as f:
-            for number, line in enumerate(f, start=1):
-                parts = [p.strip() for p in line.strip().split(",")]
-                if not line.strip() or line.lstrip().startswith("#"):
-                    continue
-                if len(parts) != 3:
-                    raise InputError(f"{path}:{number}: expected 'species,x,y', got {line.strip()!r}")
-                try:
-                    x, y = float(parts[1]), float(parts[2])
-                except ValueError:
-                    if number == 1:
-                        continue  # header
-                    raise InputError(f"{path}:{number}: coordinates must be numbers") from None
-                if parts[0].upper() not in ("S", "L"):
-                    raise InputError(f"{path}:{number}: species must be S or L, got {parts[0]!r}")
-                species.append(0 if parts[0].upper() == "S" else 1)
-                xy.append((x, y))
-    except OSError as exc:
-        raise InputError(f"cannot read {path}: {exc.strerror}") from None
-    if len(species) < 2:
-        raise InputError(f"{path} holds fewer than two bubbles")
-    return np.array(xy) * scale, np.array(species, dtype=np.int64)

@@ -23,6 +23,23 @@ def _records(catalog, entries):
             yield e, c
 
 
+def cluster_record(entry, cluster, sample=None) -> dict:
+    """One cluster as plain values (what `clusters query` and the JSON export show):
+    n, composition, index, energy_per_bubble, n_contacts, class, certificate,
+    positions [[x, y], ...], species ["S", "L", ...], found_by, and with a Sample its
+    probability and stderr."""
+    c = cluster
+    record = {"n": entry.n, "composition": entry.name, "index": c.index,
+              "energy_per_bubble": c.energy_per_bubble, "n_contacts": c.n_contacts,
+              "class": c.contact_class, "certificate": c.certificate,
+              "positions": c.positions.tolist(),
+              "species": [SPECIES_NAMES[s] for s in c.species], "found_by": c.found_by}
+    if sample is not None:
+        record["probability"] = float(sample.probability[c.index - 1])
+        record["stderr"] = float(sample.stderr[c.index - 1])
+    return record
+
+
 def _write_atomic(path: str, write):
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
@@ -53,11 +70,7 @@ def export(catalog, entries, fmt: str, path: str) -> int:
                 f.write(f"X {float(x)!r} {float(y)!r} 0.0 {SPECIES_NAMES[s]} {float(d[s])!r}\n")
 
     def as_json(f):
-        json.dump([{"n": c.n, "composition": e.name, "index": c.index, "energy": c.energy,
-                    "energy_per_bubble": c.energy_per_bubble, "n_contacts": c.n_contacts,
-                    "class": c.contact_class, "certificate": c.certificate, "found_by": c.found_by,
-                    "positions": c.positions.tolist(), "species": [SPECIES_NAMES[s] for s in c.species]}
-                   for e, c in rows], f, indent=1)
+        json.dump([dict(cluster_record(e, c), energy=c.energy) for e, c in rows], f, indent=1)
 
     def as_csv(f):
         w = csv.writer(f, lineterminator="\n")

@@ -96,3 +96,25 @@ def follow_gap(reference: Cluster, pair: tuple, entry: CompositionEntry, potenti
         out.append(GapResult(potential, target.index, (i, j), D, _mean_contact(target, 0),
                              _mean_contact(target, 1), d, form))
     return out
+
+
+def entry_for(potential: Potential, key: tuple[int, int], folder: str = "catalogs", workers: int | None = None,
+              notice=None) -> CompositionEntry:
+    """One composition for a potential: from its catalogue in `folder` when that holds it,
+    else grown now (notice(message) is told which)."""
+    import os
+
+    from enumerate.grow import grow
+    from landscape.catalog import default_path, read_catalog
+    from landscape.composition import NMAX_LIMIT, composition_name
+
+    if sum(key) > NMAX_LIMIT:
+        raise InputError(f"composition {composition_name(*key)} has N = {sum(key)} > {NMAX_LIMIT}")
+    path = default_path(potential, folder)
+    if os.path.exists(path):
+        catalog = read_catalog(path)
+        if key in catalog.entries:
+            return catalog.entries[key]
+    if notice is not None:
+        notice(f"# {path} not found: growing {composition_name(*key)} for {potential.name()} now")
+    return grow(potential, sum(key), [key], workers=workers).entries[key]

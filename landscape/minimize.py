@@ -306,7 +306,7 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
 
 
 @njit(cache=True)
-def minimize(x0, species, sigma, eps, r_cut, m, n, gtol=1e-10, max_iter=5000, max_step=0.1):
+def minimize(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
     """L-BFGS to max|grad| < 1e-6 (or gtol if looser), then modified Newton to
     gtol; if Newton stalls (an energy step at r_cut in its way), L-BFGS takes
     over again, up to three rounds.  Returns (x, U, max|grad|, iterations, status)."""

@@ -1,14 +1,23 @@
-"""Figures (matplotlib, written to files; no display needed)."""
+"""Figures (matplotlib, written to files; no display needed).
+
+Figures are matplotlib.figure.Figure objects drawn straight to their file, so
+importing this module chooses no backend and touches no pyplot state (a
+notebook's inline backend stays as it was); the file's extension picks the
+renderer when the figure is saved.
+"""
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
+from scipy.stats import spearmanr
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from scipy.stats import spearmanr  # noqa: E402
+from landscape.cluster import Catalog, CompositionEntry, Sample
 
-from landscape.cluster import Catalog, CompositionEntry, Sample  # noqa: E402
+
+def _subplots(*args, figsize=None, **kwargs):
+    """pyplot.subplots without pyplot: a Figure of its own and its axes."""
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(*args, **kwargs)
 
 CLASS_STYLE = {"isostatic": dict(marker="o", color="tab:blue"),
                "hyperstatic": dict(marker="s", color="tab:red"),
@@ -27,7 +36,7 @@ def energy_probability(catalog: Catalog, entry: CompositionEntry, sample: Sample
     p, err = sample.probability, sample.stderr
     seen = p > 0
     rho, pval = spearmanr(e[seen], p[seen]) if seen.sum() > 2 else (np.nan, np.nan)
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    fig, ax = _subplots(figsize=(6, 4.5))
     for klass, style in CLASS_STYLE.items():
         mask = seen & np.array([c.contact_class == klass for c in entry.clusters])
         if mask.any():
@@ -43,7 +52,6 @@ def energy_probability(catalog: Catalog, entry: CompositionEntry, sample: Sample
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out, dpi=130)
-    plt.close(fig)
     return float(rho), float(pval)
 
 
@@ -52,7 +60,7 @@ def class_counts(catalog: Catalog, out: str):
     entries = [e for n in catalog.levels() for e in catalog.at(n)]
     labels = [f"N{e.n} {e.name}" for e in entries]
     bottom = np.zeros(len(entries))
-    fig, ax = plt.subplots(figsize=(max(6, 0.35 * len(entries)), 4.5))
+    fig, ax = _subplots(figsize=(max(6, 0.35 * len(entries)), 4.5))
     for klass, style in CLASS_STYLE.items():
         values = np.array([e.class_counts()[klass] for e in entries])
         ax.bar(labels, values, bottom=bottom, color=style["color"], label=klass)
@@ -63,7 +71,6 @@ def class_counts(catalog: Catalog, out: str):
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out, dpi=130)
-    plt.close(fig)
 
 
 # ------------------------------------------------------------------ galleries and potentials
@@ -103,7 +110,7 @@ def gallery(catalog: Catalog, entry: CompositionEntry, out: str, columns: int = 
     """Every cluster of one composition, in index order, one panel each."""
     K = len(entry.clusters)
     rows = -(-K // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(1.6 * columns, 1.7 * rows), squeeze=False)
+    fig, axes = _subplots(rows, columns, figsize=(1.6 * columns, 1.7 * rows), squeeze=False)
     for ax in axes.ravel():
         ax.axis("off")
     for ax, c in zip(axes.ravel(), entry.clusters):
@@ -113,12 +120,11 @@ def gallery(catalog: Catalog, entry: CompositionEntry, out: str, columns: int = 
                  f"within 45% of the contact distance)", fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=130)
-    plt.close(fig)
 
 
 def pair_potentials(catalog: Catalog, out: str):
     pot = catalog.potential
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = _subplots(figsize=(6, 4))
     for (a, b), label, style in (((1, 1), "LL", "-"), ((0, 1), "LS", "--"), ((0, 0), "SS", ":")):
         r = np.linspace(0.9 * pot.sigma[a, b], min(pot.r_cut[a, b], 3.0) * 1.02, 800)
         ax.plot(r, pot.pair_energy(r, a, b), style, label=f"{label}: eps = {pot.eps[a, b]:.3f}, "
@@ -131,12 +137,11 @@ def pair_potentials(catalog: Catalog, out: str):
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out, dpi=130)
-    plt.close(fig)
 
 
 def gap_figure(results: list, reference_name: str, out: str):
     """delta against Delta(m, n) and against dL/dS, one point per potential."""
-    fig, (left, right) = plt.subplots(1, 2, figsize=(9, 3.8))
+    fig, (left, right) = _subplots(1, 2, figsize=(9, 3.8))
     style = {"closed": dict(marker="o", color="tab:blue"), "open": dict(marker="s", color="tab:red",
                                                                           markerfacecolor="none")}
     labelled = set()
@@ -157,7 +162,6 @@ def gap_figure(results: list, reference_name: str, out: str):
     fig.suptitle(f"peripheral gap of {reference_name} (hyperstatic for (12,6)) against the range of the potential", fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=130)
-    plt.close(fig)
 
 
 def probabilities(catalog: Catalog, entry: CompositionEntry, series: list, out: str):
@@ -173,7 +177,7 @@ def probabilities(catalog: Catalog, entry: CompositionEntry, series: list, out: 
     columns = labels + extra
     x = np.arange(1, len(columns) + 1)
     width = 0.8 / len(series)
-    fig, ax = plt.subplots(figsize=(max(6, 0.3 * len(columns) * max(1, len(series) / 2)), 4))
+    fig, ax = _subplots(figsize=(max(6, 0.3 * len(columns) * max(1, len(series) / 2)), 4))
     for k, (other, oe, sample) in enumerate(series):
         p = np.zeros(len(columns))
         e = np.zeros(len(columns))
@@ -191,4 +195,3 @@ def probabilities(catalog: Catalog, entry: CompositionEntry, series: list, out: 
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out, dpi=130)
-    plt.close(fig)

@@ -17,8 +17,7 @@ workers; runs are processed in blocks of BLOCK.
 from __future__ import annotations
 
 import itertools
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -27,12 +26,12 @@ from landscape.cluster import CompositionEntry, Sample
 from landscape.composition import species_array
 from landscape.dynamics import cooling_runs, insertion_runs
 from landscape.errors import InputError
-from landscape.minimize import quench_batch
+from landscape.parallel import map_tasks
 from landscape.potential import Potential
 from landscape.sampling import Tally, box_side
+from landscape.settings import CoolingSettings, GrowthSettings, InsertionSettings, check_seed
 
 BLOCK = 250
-DEFAULTS = {"t0": 0.2, "rate": 0.1, "dt": 0.005, "gamma": 1.0, "packing": 0.3}
 
 
 def all_orders(n_s: int, n_l: int) -> list[str]:
@@ -51,71 +50,80 @@ def run_seeds(seed: int, runs: int) -> np.ndarray:
     return np.random.SeedSequence(seed).generate_state(runs, dtype=np.uint32).astype(np.int64)
 
 
-def _block(task) -> Tally:
-    entry, potential, settings, protocol, seeds, orders, params = task
-    species = species_array(entry.n_s, entry.n_l)
+@dataclass(frozen=True)
+class ProtocolBlock:
+    """A block of runs of protocol 1 or 2, each run with its own seed."""
+
+    classifier: Classifier
+    species: np.ndarray                              # (N,)
+    seeds: np.ndarray                                # (B,)
+    orders: np.ndarray                               # (B, N) insertion orders (unused for cooling)
+    settings: CoolingSettings | InsertionSettings
+
+
+def protocol_block(task: ProtocolBlock) -> Tally:
+    p, classifier, species = task.settings, task.classifier, task.species
+    potential = classifier.potential
     tables = potential.tables()
-    side = box_side(species, potential, params["packing"])
+    side = box_side(species, potential, p.packing)
     d = potential.diameters
-    if protocol == "cooling":
-        xs, ok = cooling_runs(seeds, species, *tables, d, side, params["boundary"] == "closed",
-                              params["t0"], params["rate"], params["dt"], params["gamma"])
+    if isinstance(p, CoolingSettings):
+        xs, ok = cooling_runs(task.seeds, species, *tables, d, side, p.boundary == "closed",
+                              p.t0, p.rate, p.dt, p.gamma)
     else:
-        xs, ok = insertion_runs(seeds, orders, *tables, d, side, params["t0"], params["rate"],
-                                params["dt"], params["gamma"])
-    classifier = Classifier(entry, potential, settings)
-    tally = Tally(entry)
+        xs, ok = insertion_runs(task.seeds, task.orders, *tables, d, side, p.t0, p.rate, p.dt, p.gamma)
+    tally = Tally(classifier.n_clusters)
     tally.unplaced = int(np.count_nonzero(~ok))   # the cell was too crowded to place every bubble
-    xs, us, gs, _ = quench_batch(xs[ok], species, *tables, classifier.gradient_tol, 10000, 0.1, 0.0)
-    for x, u, g in zip(xs, us, gs):
-        tally.add(classifier.classify(x, u, g, species))
+    xs, us, gs = classifier.quench(xs[ok], species)
+    tally.add_quenched(classifier, xs, us, gs, species)
     return tally
 
 
-def sample_protocol(entry: CompositionEntry, potential: Potential, settings: dict, protocol: str, runs: int,
-                    seed: int, name: str, order: str | None = None, boundary: str = "open", workers: int = 1,
-                    **options) -> Sample:
-    """Protocol 1 ('cooling') or 2 ('insertion') for `runs` runs; returns the Sample."""
-    params = dict(DEFAULTS)
-    params.update({k: v for k, v in options.items() if v is not None})
-    if params["rate"] <= 0 or params["t0"] <= 0 or params["dt"] <= 0 or params["gamma"] < 0:
-        raise InputError("--rate, --t0 and --dt must be positive and --gamma non-negative")
-    if not 0 < params["packing"] < 0.9:
-        raise InputError("--packing must be in (0, 0.9)")
-    if boundary not in ("open", "closed"):
-        raise InputError(f"--boundary must be open or closed, got {boundary!r}")
+def sample_protocol(entry: CompositionEntry, potential: Potential, settings: GrowthSettings,
+                    protocol: CoolingSettings | InsertionSettings, runs: int, seed: int, name: str,
+                    workers: int = 1, progress=None) -> Sample:
+    """Protocol 1 (CoolingSettings) or 2 (InsertionSettings) for `runs` runs; returns the Sample.
+    settings: the catalogue's GrowthSettings.  progress(k): k more runs done."""
+    check_seed(seed)
     seeds = run_seeds(seed, runs)
     orders = np.zeros((runs, entry.n), dtype=np.int64)
-    if protocol == "insertion":
-        boundary = "closed"
-        if order is None:
-            raise InputError("the insertion protocol needs --order (e.g. LLLSSS, random or all)")
-        if order.lower() == "random":
+    if isinstance(protocol, InsertionSettings):
+        name_of_protocol, boundary = "insertion", "closed"
+        if protocol.order.lower() == "random":
             rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(1)[0])
             base = species_array(entry.n_s, entry.n_l)
             orders = np.array([rng.permutation(base) for _ in range(runs)]).reshape(runs, entry.n)
         else:
-            orders[:] = _order_array(order, entry.n_s, entry.n_l)
-    elif protocol != "cooling":
-        raise InputError(f"unknown protocol {protocol!r}")
-    params["boundary"] = boundary
-    tasks = [(entry, potential, settings, protocol, seeds[b:b + BLOCK], orders[b:b + BLOCK], params)
-             for b in range(0, runs, BLOCK)]
-    total = Tally(entry)
-    if workers > 1 and len(tasks) > 1:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork")) as pool:
-            for tally in pool.map(_block, tasks):
-                total.merge(tally)
+            orders[:] = _order_array(protocol.order, entry.n_s, entry.n_l)
+    elif isinstance(protocol, CoolingSettings):
+        name_of_protocol, boundary = "cooling", protocol.boundary
     else:
-        for task in tasks:
-            total.merge(_block(task))
+        raise InputError(f"unknown protocol settings {protocol!r}")
+    classifier = Classifier.for_entry(entry, potential, settings)
     species = species_array(entry.n_s, entry.n_l)
-    recorded = dict(params, cell_side=box_side(species, potential, params["packing"]),
+    tasks = [ProtocolBlock(classifier, species, seeds[b:b + BLOCK], orders[b:b + BLOCK], protocol)
+             for b in range(0, runs, BLOCK)]
+    total = Tally(len(entry.clusters))
+    for tally in map_tasks(protocol_block, tasks, workers,
+                           progress=(lambda t: progress(BLOCK)) if progress else None):
+        total.merge(tally)
+    recorded = {k: v for k, v in protocol.as_dict().items() if k not in ("boundary", "order")}
+    recorded.update(boundary=boundary, cell_side=box_side(species, potential, protocol.packing),
                     thermostat="BAOAB Langevin", wall="harmonic, k_wall = 100 (closed only)",
                     run_seeds="SeedSequence(seed).generate_state(runs)")
-    if protocol == "insertion":
-        recorded["order"] = order.upper() if order.lower() != "random" else "random"
-    return total.sample(name, protocol, recorded, seed, runs, entry.n)
+    if isinstance(protocol, InsertionSettings):
+        recorded["order"] = protocol.order.upper() if protocol.order.lower() != "random" else "random"
+    return total.sample(name, name_of_protocol, recorded, seed, runs, entry.n)
+
+
+def sample_all_orders(entry: CompositionEntry, potential: Potential, settings: GrowthSettings,
+                      protocol: InsertionSettings, runs: int, seed: int, prefix: str,
+                      workers: int = 1) -> dict[str, Sample]:
+    """Protocol 2 for every distinct insertion order, `runs` runs each with the same seed:
+    {f"{prefix}-{order}": Sample} in the order of all_orders."""
+    return {f"{prefix}-{o}": sample_protocol(entry, potential, settings, replace(protocol, order=o), runs, seed,
+                                             f"{prefix}-{o}", workers)
+            for o in all_orders(entry.n_s, entry.n_l)}
 
 
 def fit_order_weights(samples: list[Sample], target: np.ndarray):
@@ -142,3 +150,23 @@ def fit_order_weights(samples: list[Sample], target: np.ndarray):
         if best is None or rms(w) < rms(best):
             best = w
     return best, rms(best), P @ best
+
+
+def rerun_sample(sample: Sample, entry: CompositionEntry, potential: Potential, settings: GrowthSettings,
+                 workers: int = 1) -> Sample:
+    """Run a stored sample again from its recorded protocol, parameters and seed (the
+    same counts come back: every sample reproduces from what its catalogue records)."""
+    from landscape.sampling import sample_basin_hopping, sample_quench
+    from landscape.settings import HoppingSettings, QuenchSettings
+
+    p = sample.parameters
+    if sample.protocol == "quench":
+        return sample_quench(entry, potential, settings, sample.runs, sample.seed, sample.name,
+                             QuenchSettings.from_dict(p), workers)
+    if sample.protocol == "basin-hopping":
+        return sample_basin_hopping(entry, potential, settings, HoppingSettings.from_dict(p), sample.name, workers)
+    kind = {"cooling": CoolingSettings, "insertion": InsertionSettings}.get(sample.protocol)
+    if kind is None:
+        raise InputError(f"sample {sample.name!r} has an unknown protocol {sample.protocol!r}")
+    return sample_protocol(entry, potential, settings, kind.from_dict(p), sample.runs, sample.seed, sample.name,
+                           workers)

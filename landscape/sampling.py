@@ -16,32 +16,33 @@ so a sample depends on its seed and size, never on the number of workers.
 from __future__ import annotations
 
 import datetime as _dt
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
 
 import numpy as np
 
-from landscape.basin import HoppingSettings, hop
+from landscape.basin import hop
 from landscape.classify import FRAGMENTED, KNOWN, NEW, Classifier
 from landscape.cluster import CompositionEntry, Sample
 from landscape.composition import species_array
-from landscape.minimize import quench_batch
+from landscape.parallel import map_tasks
 from landscape.potential import Potential
+from landscape.settings import GrowthSettings, HoppingSettings, QuenchSettings, check_seed
 
 BLOCK = 500
 PROTOCOLS = ("quench", "basin-hopping")
 
 
 def box_side(species: np.ndarray, potential: Potential, packing: float) -> float:
+    """Side of the square box (sigma_LL) in which the bubbles cover the area fraction `packing`."""
     d = potential.diameters[species]
     return float(np.sqrt(np.pi * np.sum(d**2) / (4.0 * packing)))
 
 
 class Tally:
-    """Counts outcomes of runs against one composition's catalogue."""
+    """Counts outcomes of runs against one composition's n_clusters clusters."""
 
-    def __init__(self, entry: CompositionEntry):
-        self.counts = np.zeros(len(entry.clusters), dtype=np.int64)
+    def __init__(self, n_clusters: int):
+        self.counts = np.zeros(n_clusters, dtype=np.int64)
         self.unstable = self.fragmented = self.unplaced = 0
         self.unknown: list = []
 
@@ -54,6 +55,10 @@ class Tally:
             self.fragmented += 1
         else:
             self.unstable += 1
+
+    def add_quenched(self, classifier: Classifier, xs, us, gs, species):
+        for x, u, g in zip(xs, us, gs):
+            self.add(classifier.classify(x, u, g, species))
 
     def merge(self, other: "Tally"):
         self.counts += other.counts
@@ -71,46 +76,58 @@ class Tally:
                       _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
 
 
-def _quench_block(task) -> Tally:
-    entry, potential, settings, seed, block, n_blocks, runs, packing, pull = task
-    rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(n_blocks)[block])
-    species = species_array(entry.n_s, entry.n_l)
-    side = box_side(species, potential, packing)
-    starts = rng.uniform(0.0, side, (runs, 2 * species.shape[0]))
-    classifier = Classifier(entry, potential, settings)
-    xs, us, gs, _ = quench_batch(starts, species, *potential.tables(), classifier.gradient_tol, 10000, 0.1, pull)
-    tally = Tally(entry)
-    for x, u, g in zip(xs, us, gs):
-        tally.add(classifier.classify(x, u, g, species))
+@dataclass(frozen=True)
+class QuenchBlock:
+    """Block `block` of `n_blocks` of a quench sample: `runs` random starts from its own seed."""
+
+    classifier: Classifier
+    species: np.ndarray       # (N,)
+    seed: int
+    block: int
+    n_blocks: int
+    runs: int
+    quench: QuenchSettings
+
+
+def quench_block(task: QuenchBlock) -> Tally:
+    rng = np.random.default_rng(np.random.SeedSequence(task.seed).spawn(task.n_blocks)[task.block])
+    side = box_side(task.species, task.classifier.potential, task.quench.packing)
+    starts = rng.uniform(0.0, side, (task.runs, 2 * task.species.shape[0]))
+    xs, us, gs = task.classifier.quench(starts, task.species, task.quench.pull)
+    tally = Tally(task.classifier.n_clusters)
+    tally.add_quenched(task.classifier, xs, us, gs, task.species)
     return tally
 
 
-def sample_quench(entry: CompositionEntry, potential: Potential, settings: dict, runs: int, seed: int,
-                  name: str, packing: float = 0.3, pull: float = 0.02, workers: int = 1,
+def sample_quench(entry: CompositionEntry, potential: Potential, settings: GrowthSettings, runs: int, seed: int,
+                  name: str, quench: QuenchSettings = QuenchSettings(), workers: int = 1,
                   progress=None) -> Sample:
-    n_blocks = -(-runs // BLOCK)
-    sizes = [min(BLOCK, runs - b * BLOCK) for b in range(n_blocks)]
-    tasks = [(entry, potential, settings, seed, b, n_blocks, sizes[b], packing, pull) for b in range(n_blocks)]
-    total = Tally(entry)
-    if workers > 1 and n_blocks > 1:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork")) as pool:
-            for tally in pool.map(_quench_block, tasks):
-                total.merge(tally)
-                if progress:
-                    progress(BLOCK)
-    else:
-        for task in tasks:
-            total.merge(_quench_block(task))
-            if progress:
-                progress(BLOCK)
+    """`runs` quenches from uniform random starts (settings: the catalogue's GrowthSettings).
+    progress(k) is called with the number of runs done at each finished block."""
+    check_seed(seed)
+    classifier = Classifier.for_entry(entry, potential, settings)
     species = species_array(entry.n_s, entry.n_l)
-    parameters = {"packing": packing, "box_side": box_side(species, potential, packing), "pull": pull,
+    n_blocks = -(-runs // BLOCK)
+    tasks = [QuenchBlock(classifier, species, seed, b, n_blocks, min(BLOCK, runs - b * BLOCK), quench)
+             for b in range(n_blocks)]
+    total = Tally(len(entry.clusters))
+    tallies = map_tasks(quench_block, tasks, workers,
+                        progress=(lambda t: progress(BLOCK)) if progress else None)
+    for tally in tallies:
+        total.merge(tally)
+    parameters = {"packing": quench.packing, "box_side": box_side(species, potential, quench.packing),
+                  "pull": quench.pull,
                   "pull_rule": "harmonic pull to the centroid during a first descent, off for the tight minimisation",
                   "block": BLOCK}
     return total.sample(name, "quench", parameters, seed, runs, entry.n)
+def hopping_for_runs(runs: int, seed: int, pull: float) -> HoppingSettings:
+    """Chains for a basin-hopping sample of about `runs` steps in all: one chain per 1000
+    steps, 1 to 8 chains, each of ceil(runs / chains) steps."""
+    chains = max(1, min(8, runs // 1000 or 1))
+    return HoppingSettings(steps=-(-runs // chains), chains=chains, seed=seed, pull=pull)
 
 
-def sample_basin_hopping(entry: CompositionEntry, potential: Potential, settings: dict,
+def sample_basin_hopping(entry: CompositionEntry, potential: Potential, settings: GrowthSettings,
                          hopping: HoppingSettings, name: str, workers: int = 1) -> Sample:
     """Occupation frequencies of the basin-hopping chains (every step counts once)."""
     report = hop(entry, potential, settings, hopping, workers)

@@ -1,8 +1,8 @@
-"""Mechanical-stability (MS) test of SPEC: a minimum whose Hessian has exactly
+"""Mechanical-stability (MS) test (docs/definitions.md): a minimum whose Hessian has exactly
 three near-zero eigenvalues (two translations, one rotation), all others
 positive, and whose contact graph is connected.
 
-Tolerances (recorded in every catalogue):
+Tolerances (landscape.settings.MinimiserSettings; recorded in every catalogue):
   gradient_tol  max|dU/dx| must be below it (default 1e-10).  This, not the
                 Hessian, rejects points stalled on the energy step at r_cut.
   zero_tol      |lambda| <= zero_tol * lambda_max counts as zero (default 1e-8,
@@ -24,12 +24,11 @@ import numpy as np
 from landscape.contacts import contact_class, contact_matrix, is_connected
 from landscape.hessian import hessian
 from landscape.potential import Potential
+from landscape.settings import MinimiserSettings
 
 STABLE = "stable"
 REJECTIONS = ("not_converged", "not_converged_soft", "saddle", "marginal", "disconnected")
 
-GRADIENT_TOL = 1e-10
-ZERO_TOL = 1e-8
 AMBIGUOUS_WINDOW = (1e-12, 1e-4)
 
 
@@ -46,8 +45,9 @@ class StabilityReport:
 
 
 def assess(x: np.ndarray, species: np.ndarray, potential: Potential, gradient_max: float,
-           gradient_tol: float = GRADIENT_TOL, zero_tol: float = ZERO_TOL) -> StabilityReport:
-    """MS verdict of a minimised configuration x, shape (2N,)."""
+           settings: MinimiserSettings = MinimiserSettings()) -> StabilityReport:
+    """MS verdict of a minimised configuration x, shape (2N,), with max|grad| gradient_max."""
+    gradient_tol, zero_tol = settings.gradient_tol, settings.zero_tol
     N = species.shape[0]
     positions = x.reshape(N, 2)
     adjacency = contact_matrix(positions, species, potential)

@@ -3,7 +3,8 @@ import itertools
 import numpy as np
 import pytest
 
-from landscape.distance import align, delta_r, read_coordinates
+from landscape.coordinates import read_coordinates
+from landscape.distance import align, delta_r
 from landscape.errors import InputError
 
 

@@ -1,29 +1,37 @@
-import numpy as np
+import os
 
-from landscape.protocols import all_orders, fit_order_weights, sample_protocol
+import numpy as np
+import pytest
+
+from landscape.catalog import read_catalog
+from landscape.protocols import all_orders, fit_order_weights, rerun_sample, sample_protocol
+from landscape.settings import CoolingSettings, InsertionSettings
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def test_protocol1_reproducible_and_every_run_accounted(catalog_12_6):
     entry = catalog_12_6.entries[(3, 2)]
-    args = (entry, catalog_12_6.potential, catalog_12_6.settings, "cooling", 300, 5, "c")
-    one = sample_protocol(*args, boundary="closed", workers=1)
-    two = sample_protocol(*args, boundary="closed", workers=2)
+    common = (entry, catalog_12_6.potential, catalog_12_6.settings)
+    closed = CoolingSettings(boundary="closed")
+    one = sample_protocol(*common, closed, 300, 5, "c", workers=1)
+    two = sample_protocol(*common, closed, 300, 5, "c", workers=2)
     assert np.array_equal(one.counts, two.counts) and one.n_fragmented == two.n_fragmented
     assert one.classified + one.n_fragmented + one.n_unstable + one.n_unknown == 300
     assert one.classified > 200       # a closed cell gathers most runs into one cluster
     assert abs(one.probability.sum() - 1) < 1e-12
-    open_ = sample_protocol(*args, boundary="open", workers=1)
+    open_ = sample_protocol(*common, CoolingSettings(boundary="open"), 300, 5, "c", workers=1)
     assert open_.classified + open_.n_fragmented + open_.n_unstable + open_.n_unknown == 300
 
 
 def test_protocol2_reproducible(catalog_12_6):
     entry = catalog_12_6.entries[(2, 2)]
-    args = (entry, catalog_12_6.potential, catalog_12_6.settings, "insertion", 120, 9, "i")
-    one = sample_protocol(*args, order="LLSS", workers=1)
-    two = sample_protocol(*args, order="LLSS", workers=2)
+    common = (entry, catalog_12_6.potential, catalog_12_6.settings)
+    one = sample_protocol(*common, InsertionSettings(order="LLSS"), 120, 9, "i", workers=1)
+    two = sample_protocol(*common, InsertionSettings(order="LLSS"), 120, 9, "i", workers=2)
     assert np.array_equal(one.counts, two.counts)
     assert one.classified + one.n_fragmented + one.n_unstable + one.n_unknown == 120
-    rnd = sample_protocol(*args, order="random", workers=1)
+    rnd = sample_protocol(*common, InsertionSettings(order="random"), 120, 9, "i", workers=1)
     assert rnd.parameters["order"] == "random"
 
 
@@ -36,8 +44,8 @@ def test_fit_orders_recovers_known_mixture(catalog_12_6):
     """5S1L: 6 insertion orders, 9 clusters, so a mixture has a unique weight vector."""
     entry = catalog_12_6.entries[(5, 1)]
     orders = all_orders(5, 1)
-    samples = [sample_protocol(entry, catalog_12_6.potential, catalog_12_6.settings, "insertion", 200, 1,
-                               o, order=o, workers=2) for o in orders]
+    samples = [sample_protocol(entry, catalog_12_6.potential, catalog_12_6.settings, InsertionSettings(order=o),
+                               200, 1, o, workers=2) for o in orders]
     truth = np.zeros(len(orders))
     truth[1], truth[4] = 0.3, 0.7
     target = sum(w * s.probability for w, s in zip(truth, samples))
@@ -45,3 +53,14 @@ def test_fit_orders_recovers_known_mixture(catalog_12_6):
     assert rms < 1e-6
     assert np.allclose(w, truth, atol=1e-3)
     assert abs(w.sum() - 1) < 1e-12 and np.all(w >= 0)
+
+
+@pytest.mark.parametrize("name,sample", [("lj12-6_jkr", "quench"), ("lj12-6_jkr", "protocol2-R0.1-LLLSSS")])
+def test_shipped_samples_reproduce_from_their_seeds(name, sample):
+    catalog = read_catalog(os.path.join(ROOT, "catalogs", name + ".h5"))
+    entry = catalog.entries[(3, 3)]
+    stored = entry.samples[sample]
+    again = rerun_sample(stored, entry, catalog.potential, catalog.settings, workers=2)
+    assert np.array_equal(again.counts, stored.counts)
+    assert (again.n_fragmented, again.n_unstable, again.n_unknown) == \
+        (stored.n_fragmented, stored.n_unstable, stored.n_unknown)

@@ -1,7 +1,7 @@
 import numpy as np
 
 from landscape.sampling import sample_quench, sample_basin_hopping
-from landscape.basin import HoppingSettings
+from landscape.settings import HoppingSettings
 
 
 def test_quench_probabilities_sum_to_one_and_are_reproducible(catalog_12_6):

@@ -10,7 +10,7 @@ import pytest
 
 from landscape.cli import main
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 SHIPPED_12_6 = os.path.join(ROOT, "catalogs", "lj12-6_jkr.h5")
 SHIPPED_30_50 = os.path.join(ROOT, "catalogs", "lj30-50_jkr.h5")
 

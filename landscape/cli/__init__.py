@@ -1,0 +1,111 @@
+"""The `clusters` command line: one module per command, each with add_arguments(parser) and run(args).
+
+A command module parses, calls the library and prints; it holds no physics and
+no bookkeeping.  Modules are imported only when their command runs, so
+`clusters counts` neither imports matplotlib nor compiles a kernel.
+
+Bad input: one line on stderr naming the problem, exit status 2 (never a
+traceback); Ctrl-C exits 130 and SIGTERM 143, each with one line, leaving
+every catalogue as it was; a closed output pipe (`| head`) ends quietly.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import signal
+import sys
+
+from landscape import __version__
+from landscape.errors import InputError
+
+# command -> (module under landscape.cli, one-line help); the order is the help's
+COMMANDS = {
+    "build": ("build", "grow every MS cluster up to N = nmax and write the catalogue"),
+    "counts": ("counts", "table of cluster counts per N and composition"),
+    "query": ("query", "one row per cluster (table, JSON or CSV)"),
+    "complete": ("complete", "basin-hopping completeness check; adds and flags what growth missed"),
+    "sample": ("sample", "cluster probabilities from a sampling protocol, stored as a named sample"),
+    "fit-orders": ("fit_orders", "weights of insertion orders that best reproduce a target"),
+    "plot": ("plot", "figures: gallery, potential, counts, energy-probability, probabilities"),
+    "distance": ("distance", "configuration-space distance Delta R between two clusters"),
+    "compare": ("compare", "match clusters across two catalogues, or rank them against a measured one"),
+    "gap": ("gap", "peripheral gap of the (12,6)-hyperstatic cluster against well width"),
+    "export": ("export", "write clusters as extxyz, json or csv"),
+}
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse that raises InputError (one line, exit 2) instead of printing usage and exiting."""
+
+    def error(self, message):
+        raise InputError(message)
+
+
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that cleanup runs as for Ctrl-C."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
+def command_module(name: str):
+    return importlib.import_module(f"landscape.cli.{COMMANDS[name][0]}")
+
+
+def build_parser(commands=None) -> Parser:
+    """The parser; the options of `commands` (default: all) are added, the others list only their help."""
+    parser = Parser(prog="clusters", description="Exact catalogues of mechanically stable 2D bubble clusters.",
+                    epilog="clusters COMMAND --help shows a command's options.")
+    parser.add_argument("--version", action="version", version=f"clusters {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    for name, (_, text) in COMMANDS.items():
+        p = sub.add_parser(name, help=text, description=text[0].upper() + text[1:] + ".")
+        if commands is None or name in commands:
+            module = command_module(name)
+            module.add_arguments(p)
+            p.set_defaults(run=module.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    previous = signal.signal(signal.SIGTERM, _terminate) if _main_thread() else None
+    try:
+        command = next((a for a in argv if not a.startswith("-")), None)
+        parser = build_parser([command] if command in COMMANDS else [])
+        if not argv:
+            parser.print_help()
+            return 0
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return 0
+        return args.run(args)
+    except InputError as exc:
+        print(f"clusters: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("clusters: interrupted; no catalogue was changed", file=sys.stderr)
+        return 130
+    except Terminated:
+        print("clusters: terminated; no catalogue was changed", file=sys.stderr)
+        return 143
+    except BrokenPipeError:
+        # the reader went away (| head): stop quietly, and keep Python from complaining at exit
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141
+    except OSError as exc:
+        where = f": {exc.filename}" if exc.filename else ""
+        print(f"clusters: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return 2
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main_thread() -> bool:
+    import threading
+    return threading.current_thread() is threading.main_thread()

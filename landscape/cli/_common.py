@@ -1,0 +1,98 @@
+"""What several commands share: tables, the common options, and their checks."""
+from __future__ import annotations
+
+import sys
+
+from landscape.errors import InputError
+from landscape.parallel import default_workers
+from landscape.settings import HoppingSettings, check_seed
+
+
+def format_table(headers: list[str], rows: list[list]) -> str:
+    """Right-aligned columns under a dashed rule; floats with six decimals."""
+    cells = [[str(h) for h in headers]] + [[cell(v) for v in row] for row in rows]
+    widths = [max(len(r[k]) for r in cells) for k in range(len(headers))]
+    lines = ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
+def cell(v) -> str:
+    if isinstance(v, float):
+        text = f"{v:.6f}"
+        return text[1:] if text.startswith("-") and not text.strip("-0.") else text  # no "-0.000000"
+    return str(v)
+
+
+def progress_wanted(args) -> bool:
+    """A progress bar only on a terminal and without --quiet."""
+    return not getattr(args, "quiet", False) and sys.stderr.isatty()
+
+
+def add_workers(p):
+    p.add_argument("--workers", type=int, default=None,
+                   help="worker processes (default: all cores); never changes the result")
+
+
+def workers(args) -> int:
+    w = getattr(args, "workers", None)
+    if w is not None and w < 1:
+        raise InputError(f"--workers must be at least 1, got {w}")
+    return w or default_workers()
+
+
+def add_seed(p, default: int = 0):
+    p.add_argument("--seed", type=int, default=default,
+                   help=f"seed of every random draw, 0..2^63-1 (default {default})")
+
+
+def seed(args) -> int:
+    return check_seed(args.seed)
+
+
+def add_selection(p, composition_help: str = "one or a comma list, e.g. 3S3L,2S4L (default: all)"):
+    p.add_argument("--n", type=int, default=None, help="only clusters of this size N")
+    p.add_argument("--composition", default=None, help=composition_help)
+
+
+def add_quiet(p):
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def add_hopping_options(p):
+    d = HoppingSettings
+    p.add_argument("--steps", type=int, default=d.steps, help=f"steps per chain (default {d.steps})")
+    p.add_argument("--chains", type=int, default=d.chains,
+                   help=f"independent chains per composition (default {d.chains})")
+    add_seed(p, d.seed)
+    p.add_argument("--step-size", type=float, default=d.step_size,
+                   help=f"std of the Gaussian displacement, sigma_LL (default {d.step_size})")
+    p.add_argument("--temperature", type=float, default=d.temperature,
+                   help=f"Metropolis temperature, eps_LL (default {d.temperature})")
+    p.add_argument("--swap", type=float, default=d.swap_probability,
+                   help=f"probability of an S<->L swap move (default {d.swap_probability})")
+    p.add_argument("--pull", type=float, default=d.pull,
+                   help=f"centroid pull before each tight minimisation, eps_LL/sigma_LL^2 (default {d.pull}; 0 = none)")
+
+
+def hopping_settings(args) -> HoppingSettings:
+    return HoppingSettings(args.steps, args.chains, args.step_size, args.temperature, args.swap, args.pull,
+                           args.seed)
+
+
+COMPLETE_HEADERS = ["N", "composition", "catalogued", "visited", "new", "new_variants", "steps", "last_new_step"]
+
+
+def completeness_rows(entries, records) -> list[list]:
+    return [[e.n, e.name, r["catalogued_clusters"], r["visited_catalogued_clusters"], r["new_clusters"],
+             r["new_variants"], r["steps_total"], r["last_new_step"]] for e, r in zip(entries, records)]
+
+
+def counts_table(catalog) -> str:
+    rows = []
+    for n in catalog.levels():
+        for e in catalog.at(n):
+            c = e.class_counts()
+            rows.append([n, e.name, len(e.clusters), c["isostatic"], c["hyperstatic"], c["hypostatic"],
+                         len(e.variants)])
+    return format_table(["N", "composition", "total", "isostatic", "hyperstatic", "hypostatic", "variants"], rows)

@@ -1,0 +1,82 @@
+"""clusters build: grow every MS cluster up to --nmax and write the catalogue."""
+from __future__ import annotations
+
+import os
+import time
+
+from landscape.cli._common import (COMPLETE_HEADERS, add_hopping_options, add_quiet, add_workers, completeness_rows,
+                                   counts_table, format_table, hopping_settings, progress_wanted, workers)
+from landscape.composition import NMAX_LIMIT
+
+
+def add_arguments(p):
+    p.add_argument("--potential", default="12,6", help="exponents m,n of the generalised LJ potential (default 12,6)")
+    p.add_argument("--mixing", default="jkr", help="energy mixing rule: jkr (default), uniform, cubic")
+    p.add_argument("--ratio", type=float, default=1.4, help="size ratio sigma_L/sigma_S, >= 1 (default 1.4)")
+    p.add_argument("--cutoff", default="2.5", help="cutoff in units of sigma_ij, or 'none' (default 2.5)")
+    p.add_argument("--nmax", type=int, default=None,
+                   help=f"largest cluster size, 2..{NMAX_LIMIT} (default 7, or the largest of --compositions)")
+    p.add_argument("--compositions", default=None,
+                   help="'all' (default) or a comma list such as 3S3L,2S4L (their ancestors are built too)")
+    add_workers(p)
+    p.add_argument("--out", default=None, help="catalogue path (default catalogs/<potential name>.h5)")
+    add_quiet(p)
+    p.add_argument("--fresh", action="store_true",
+                   help="grow everything again and replace --out (its completeness results and samples are dropped)")
+    p.add_argument("--complete", action="store_true", help="run the basin-hopping completeness check after growth")
+    add_hopping_options(p)
+
+
+def run(args) -> int:
+    from enumerate.completeness import run_completeness
+    from enumerate.grow import grow
+    from landscape.addresses import parse_compositions
+    from landscape.catalog import default_path, read_catalog, write_catalog
+    from landscape.errors import InputError
+    from landscape.potential import Potential, parse_cutoff, parse_exponents
+    from landscape.settings import GrowthSettings
+
+    m, n = parse_exponents(args.potential)
+    potential = Potential(m, n, args.mixing, args.ratio, parse_cutoff(args.cutoff))
+    compositions = parse_compositions(args.compositions)
+    nmax = args.nmax
+    if nmax is None:
+        nmax = max(a + b for a, b in compositions) if compositions else 7
+    if not 2 <= nmax <= NMAX_LIMIT:
+        raise InputError(f"--nmax must be between 2 and {NMAX_LIMIT}, got {nmax}")
+    for a, b in compositions or []:
+        if a + b > nmax:
+            raise InputError(f"composition {a}S{b}L has N = {a + b} > --nmax {nmax}")
+    n_workers = workers(args)
+    hopping = hopping_settings(args) if args.complete else None
+    settings = GrowthSettings()
+    out = args.out or default_path(potential)
+    reuse = None
+    if os.path.exists(out):
+        existing = read_catalog(out)  # InputError if it is not a catalogue: never overwritten
+        if not args.fresh:
+            if existing.potential != potential or existing.settings != settings:
+                raise InputError(f"{out} holds a catalogue with other parameters ({existing.potential}); "
+                                 "choose another --out or remove it")
+            reuse = existing
+    start = time.perf_counter()
+    catalog = grow(potential, nmax, compositions, settings, n_workers, reuse=reuse, progress=progress_wanted(args))
+    records = None
+    if hopping is not None:
+        todo = [e for n in catalog.levels() for e in catalog.at(n) if e.clusters and not e.completeness]
+        records = run_completeness(catalog, todo, hopping, n_workers, progress=progress_wanted(args))
+    write_catalog(catalog, out)
+    elapsed = time.perf_counter() - start
+    print(counts_table(catalog))
+    if records is not None:
+        print("\nbasin-hopping completeness check:")
+        print(format_table(COMPLETE_HEADERS, completeness_rows(todo, records)))
+    grown = sum(e.stats.get("minimisations", 0) for k, e in catalog.entries.items()
+                if reuse is None or k not in reuse.entries)
+    if reuse is not None and grown == 0:
+        print(f"\n{out} already held every requested composition: nothing grown "
+              "(use --fresh to grow again, or --out for a new file)")
+    print(f"\nwrote {out}  ({potential.name()}, N <= {catalog.nmax}; "
+          f"{grown} minimisations in {elapsed:.1f} s"
+          f"{', reused ' + str(len(reuse.entries)) + ' compositions' if reuse else ''})")
+    return 0

@@ -1,0 +1,20 @@
+"""clusters distance: Delta R between two clusters (catalogue addresses or coordinate files)."""
+from __future__ import annotations
+
+
+def add_arguments(p):
+    p.add_argument("a", help="CATALOG:COMPOSITION:INDEX, or a CSV (species,x,y) / extxyz file")
+    p.add_argument("b", help="the same for the second cluster")
+    p.add_argument("--scale", type=float, default=1.0,
+                   help="multiply file coordinates by this to reach sigma_LL (default 1)")
+
+
+def run(args) -> int:
+    from landscape.addresses import resolve_cluster
+    from landscape.distance import align
+
+    pa, sa, la = resolve_cluster(args.a, args.scale)
+    pb, sb, lb = resolve_cluster(args.b, args.scale)
+    al = align(pa, sa, pb, sb)
+    print(f"Delta R = {al.distance:.6f} sigma_LL  ({la} vs {lb}; {'with' if al.reflected else 'without'} reflection)")
+    return 0

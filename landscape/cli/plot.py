@@ -1,0 +1,75 @@
+"""clusters plot: figures of a catalogue (PNG, SVG or PDF)."""
+from __future__ import annotations
+
+import os
+
+KINDS = ["energy-probability", "counts", "gallery", "potential", "probabilities"]
+
+
+def add_arguments(p):
+    p.add_argument("catalog", help="catalogue file (.h5)")
+    p.add_argument("--kind", required=True, choices=KINDS,
+                   help="gallery (every cluster of a composition), potential (pair potentials), counts (per N), "
+                        "energy-probability (a sample against U/N), probabilities (several samples by index)")
+    p.add_argument("--composition", default=None, help="gallery, energy-probability, probabilities: e.g. 3S3L")
+    p.add_argument("--sample", default=None, help="energy-probability: the sample (default: the last by name)")
+    p.add_argument("--samples", default=None, help="probabilities: NAME or CATALOG:NAME, comma separated")
+    p.add_argument("--out", default=None, help="figure file, .png, .svg or .pdf (default <catalog>_<kind>.png)")
+
+
+def _wrote(out: str) -> int:
+    print(f"wrote {out}")
+    return 0
+
+
+def run(args) -> int:
+    from landscape import plots
+    from landscape.addresses import one_entry
+    from landscape.catalog import read_catalog
+    from landscape.errors import InputError
+
+    catalog = read_catalog(args.catalog)
+    stem = os.path.splitext(os.path.basename(args.catalog))[0]
+    if args.out and not args.out.lower().endswith((".png", ".svg", ".pdf")):
+        raise InputError(f"--out must end in .png, .svg or .pdf, got {args.out!r}")
+    if args.out and os.path.dirname(args.out) and not os.path.isdir(os.path.dirname(args.out)):
+        raise InputError(f"--out: no such folder {os.path.dirname(args.out)!r}")
+    if args.kind == "counts":
+        out = args.out or f"{stem}_counts.png"
+        plots.class_counts(catalog, out)
+        return _wrote(out)
+    if args.kind == "potential":
+        out = args.out or f"{stem}_potential.png"
+        plots.pair_potentials(catalog, out)
+        return _wrote(out)
+    entry = one_entry(catalog, args.composition, args.catalog)
+    if args.kind == "energy-probability":
+        if not entry.samples:
+            raise InputError(f"{entry.name} has no sample yet; run 'clusters sample' first")
+        name = args.sample or sorted(entry.samples)[-1]
+        if name not in entry.samples:
+            raise InputError(f"no sample {name!r} in {entry.name} (have: {', '.join(sorted(entry.samples))})")
+        out = args.out or f"{stem}_{entry.name}_energy-probability.png"
+        rho, p = plots.energy_probability(catalog, entry, entry.samples[name], out)
+        print(f"wrote {out}\nSpearman rank correlation of probability with U/N: rho = {rho:.3f}, p-value = {p:.3g} "
+              f"(clusters seen at least once in sample '{name}')")
+        return 0
+    if args.kind == "probabilities":
+        if not args.samples:
+            raise InputError("--kind probabilities needs --samples NAME,NAME or CATALOG:NAME,...")
+        series = []
+        for spec in args.samples.split(","):
+            path, _, sname = spec.rpartition(":")
+            other = read_catalog(path) if path else catalog
+            if (entry.n_s, entry.n_l) not in other.entries:
+                raise InputError(f"{path} has no composition {entry.name}")
+            oe = other.entries[(entry.n_s, entry.n_l)]
+            if sname not in oe.samples:
+                raise InputError(f"no sample {sname!r} in {entry.name} of {path or args.catalog}")
+            series.append((other, oe, oe.samples[sname]))
+        out = args.out or f"{stem}_{entry.name}_probabilities.png"
+        plots.probabilities(catalog, entry, series, out)
+        return _wrote(out)
+    out = args.out or f"{stem}_{entry.name}_gallery.png"
+    plots.gallery(catalog, entry, out)
+    return _wrote(out)

@@ -1,0 +1,166 @@
+"""The one reader of user files: measured clusters (CSV or extxyz) and target probabilities.
+
+CSV cluster: one row 'species,x,y' per bubble (species S or L; a header row and
+'#' comments are allowed).  extxyz: frames as `clusters export --format extxyz`
+writes them (or any extxyz whose Properties name a per-atom `bubble` column of
+S/L, else whose species column is S or L).  Target: rows 'index,probability'.
+Coordinates are multiplied by `scale` to reach sigma_LL.  Every problem is an
+InputError naming the file and line.
+"""
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+
+from landscape.errors import InputError
+
+
+def _lines(path: str) -> list[str]:
+    try:
+        with open(path, encoding="utf-8") as f:
+            return f.read().splitlines()
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path} is not a UTF-8 text file (byte {exc.start}: {exc.reason})") from None
+    except IsADirectoryError:
+        raise InputError(f"{path} is a directory, not a file") from None
+    except OSError as exc:
+        raise InputError(f"cannot read {path}: {exc.strerror}") from None
+
+
+def csv_rows(path: str):
+    """(line number, stripped fields) of every non-blank, non-comment row."""
+    for number, line in enumerate(_lines(path), start=1):
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        yield number, [p.strip() for p in line.strip().split(",")]
+
+
+def _finite(path: str, number: int, values) -> list[float]:
+    out = [float(v) for v in values]
+    if not all(math.isfinite(v) for v in out):
+        raise InputError(f"{path}:{number}: coordinates must be finite numbers")
+    return out
+
+
+def _check_scale(scale: float) -> float:
+    if not (isinstance(scale, (int, float)) and math.isfinite(scale) and scale > 0):
+        raise InputError(f"--scale must be a positive finite number, got {scale!r}")
+    return float(scale)
+
+
+def _species_code(path: str, number: int, text: str) -> int:
+    if text.upper() not in ("S", "L"):
+        raise InputError(f"{path}:{number}: species must be S or L, got {text!r}")
+    return 0 if text.upper() == "S" else 1
+
+
+def _frame(path: str, species: list, xy: list, scale: float):
+    if len(species) < 2:
+        raise InputError(f"{path} holds fewer than two bubbles")
+    return np.array(xy, dtype=float) * scale, np.array(species, dtype=np.int64)
+
+
+def _read_csv(path: str, scale: float):
+    species, xy = [], []
+    for number, parts in csv_rows(path):
+        if len(parts) != 3:
+            raise InputError(f"{path}:{number}: expected 'species,x,y', got {','.join(parts)!r}")
+        try:
+            x, y = _finite(path, number, parts[1:])
+        except ValueError:
+            if not species and not xy:
+                continue  # header
+            raise InputError(f"{path}:{number}: coordinates must be numbers") from None
+        species.append(_species_code(path, number, parts[0]))
+        xy.append((x, y))
+    return [_frame(path, species, xy, scale)]
+
+
+_PROPERTIES = re.compile(r"Properties=(\S+)", re.IGNORECASE)
+
+
+def _read_extxyz(path: str, scale: float):
+    lines, frames, k = _lines(path), [], 0
+    while k < len(lines):
+        if not lines[k].strip():
+            k += 1
+            continue
+        try:
+            count = int(lines[k].strip())
+        except ValueError:
+            raise InputError(f"{path}:{k + 1}: expected the number of bubbles of a frame") from None
+        if count < 2 or k + 2 + count > len(lines):
+            raise InputError(f"{path}:{k + 1}: frame of {count} bubbles is incomplete or too small")
+        columns = [("species", 1), ("pos", 3)]
+        match = _PROPERTIES.search(lines[k + 1])
+        if match:
+            fields = match.group(1).split(":")
+            columns = [(fields[i].lower(), int(fields[i + 2])) for i in range(0, len(fields) - 2, 3)]
+        offsets, at = {}, 0
+        for name, width in columns:
+            offsets[name] = (at, width)
+            at += width
+        if "pos" not in offsets:
+            raise InputError(f"{path}:{k + 2}: the Properties of the frame name no 'pos' column")
+        kind = "bubble" if "bubble" in offsets else "species"
+        species, xy = [], []
+        for number in range(k + 3, k + 3 + count):
+            parts = lines[number - 1].split()
+            if len(parts) < at:
+                raise InputError(f"{path}:{number}: expected {at} columns, got {len(parts)}")
+            p0 = offsets["pos"][0]
+            try:
+                x, y = _finite(path, number, parts[p0:p0 + 2])
+            except ValueError:
+                raise InputError(f"{path}:{number}: coordinates must be numbers") from None
+            species.append(_species_code(path, number, parts[offsets[kind][0]]))
+            xy.append((x, y))
+        frames.append(_frame(path, species, xy, scale))
+        k += 2 + count
+    if not frames:
+        raise InputError(f"{path} holds no frame")
+    return frames
+
+
+def read_frames(path: str, scale: float = 1.0) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Every cluster in a CSV (one) or extxyz (one per frame) file:
+    [(positions (N, 2) * scale, species (N,)), ...]."""
+    scale = _check_scale(scale)
+    if path.lower().endswith((".xyz", ".extxyz")):
+        return _read_extxyz(path, scale)
+    return _read_csv(path, scale)
+
+
+def read_coordinates(path: str, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """One measured cluster: (positions (N, 2) * scale, species (N,))."""
+    frames = read_frames(path, scale)
+    if len(frames) != 1:
+        raise InputError(f"{path} holds {len(frames)} clusters; give a file with one")
+    return frames[0]
+
+
+def read_target(path: str, n_clusters: int) -> np.ndarray:
+    """Target probabilities from rows 'index,probability' (index 1..n_clusters, each at most
+    once, probabilities finite and >= 0, not all 0), normalised to sum 1: shape (n_clusters,)."""
+    target = np.zeros(n_clusters)
+    seen = set()
+    for number, parts in csv_rows(path):
+        try:
+            index, p = int(parts[0]), float(parts[1])
+        except (ValueError, IndexError):
+            if not seen:
+                continue  # header
+            raise InputError(f"{path}:{number}: expected 'index,probability'") from None
+        if not 1 <= index <= n_clusters:
+            raise InputError(f"{path}:{number}: cluster index {index} outside 1..{n_clusters}")
+        if index in seen:
+            raise InputError(f"{path}:{number}: cluster index {index} given twice")
+        if not (math.isfinite(p) and p >= 0):
+            raise InputError(f"{path}:{number}: probability must be a finite number >= 0, got {parts[1]!r}")
+        seen.add(index)
+        target[index - 1] = p
+    if target.sum() <= 0:
+        raise InputError(f"{path} holds no positive probability")
+    return target / target.sum()

@@ -1,0 +1,83 @@
+"""The one answer to "is this the same minimum?": certificate, then energy and geometry.
+
+Two minima of one composition are the same minimum iff they have the same
+certificate (the label of their contact graph), their energies agree within
+`energy_tol` and their fingerprints (sorted pair distances per species pair)
+within `geometry_tol`.  Same certificate but otherwise different: a *variant*
+of that cluster.  Growth, classification and basin hopping all ask a
+`MinimaIndex`; the tolerances are the catalogue's (GrowthSettings).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def fingerprint(positions: np.ndarray, species: np.ndarray) -> np.ndarray:
+    """Sorted pair distances per species-pair type (SS, SL, LL): invariant under rigid
+    motions, mirror images and relabelling.  positions (N, 2), species (N,) -> (N(N-1)/2,)."""
+    diff = positions[:, None, :] - positions[None, :, :]
+    r = np.sqrt((diff**2).sum(-1))
+    i, j = np.triu_indices(len(species), 1)
+    kind = species[i] + species[j]
+    return np.concatenate([np.sort(r[i, j][kind == k]) for k in range(3)])
+
+
+def same_minimum(energy_a: float, fingerprint_a: np.ndarray, energy_b: float, fingerprint_b: np.ndarray,
+                 energy_tol: float, geometry_tol: float) -> bool:
+    """Two minima with one certificate are the same minimum iff their energies agree
+    within energy_tol and their fingerprints within geometry_tol (else: variants)."""
+    return (abs(energy_a - energy_b) < energy_tol
+            and float(np.max(np.abs(fingerprint_a - fingerprint_b))) < geometry_tol)
+
+
+class MinimaIndex:
+    """Minima of one composition by certificate, in the order they were added.
+
+    `items` is that order; `add` and `find` answer with a 0-based position in it.
+    Each item is any object with `certificate`, `energy`, `positions`, `species`
+    (a landscape.cluster.Cluster)."""
+
+    def __init__(self, energy_tol: float, geometry_tol: float, minima=()):
+        self.energy_tol = energy_tol
+        self.geometry_tol = geometry_tol
+        self.items: list = []
+        self._by_label: dict[str, list[tuple[int, np.ndarray]]] = {}
+        for m in minima:
+            self.add(m)
+
+    @classmethod
+    def of(cls, minima, settings) -> "MinimaIndex":
+        """Index of `minima` under the tolerances of a GrowthSettings."""
+        return cls(settings.energy_tol, settings.geometry_tol, minima)
+
+    def __len__(self) -> int:
+        return len(self.items)
+
+    def has_label(self, certificate: str) -> bool:
+        return certificate in self._by_label
+
+    def find(self, certificate: str, energy: float, positions: np.ndarray, species: np.ndarray) -> int:
+        """Position of the same minimum, or -1.  positions (N, 2), species (N,)."""
+        if certificate not in self._by_label:
+            return -1
+        return self._find(certificate, energy, fingerprint(positions, species))
+
+    def _find(self, certificate: str, energy: float, fp: np.ndarray) -> int:
+        for k, other_fp in self._by_label.get(certificate, ()):
+            if same_minimum(self.items[k].energy, other_fp, energy, fp, self.energy_tol, self.geometry_tol):
+                return k
+        return -1
+
+    def add(self, minimum) -> tuple[int, bool]:
+        """Add a minimum unless the same one is here.  Returns (position, added)."""
+        fp = fingerprint(minimum.positions, minimum.species)
+        k = self._find(minimum.certificate, minimum.energy, fp)
+        if k >= 0:
+            return k, False
+        self._by_label.setdefault(minimum.certificate, []).append((len(self.items), fp))
+        self.items.append(minimum)
+        return len(self.items) - 1, True
+
+    def grouped(self) -> list:
+        """Every minimum, grouped by certificate in order of the first of each certificate."""
+        return [self.items[k] for known in self._by_label.values() for k, _ in known]

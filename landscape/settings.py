@@ -1,0 +1,197 @@
+"""Every tunable number of the package: one frozen, validated dataclass per process.
+
+Each class holds the only default of each of its fields and checks every value
+when it is made, so a bad value is refused where it enters (the CLI, a script,
+or a catalogue file) with one line naming the field and its allowed range.
+The classes are written into catalogue files (as attributes or JSON) and read
+back as the same class with `from_dict`.
+
+    MinimiserSettings   the tight minimisation (L-BFGS + Newton) and the MS test
+    GrowthSettings      the growth, which also fixes the minimiser and the
+                        same-minimum rule of its catalogue: sampling and the
+                        completeness check minimise with the catalogue's values
+    HoppingSettings     basin hopping (the completeness check and its sample)
+    QuenchSettings      the random-quench sample
+    CoolingSettings     protocol 1 (Langevin cooling)
+    InsertionSettings   protocol 2 (one-by-one insertion)
+
+Units: eps_LL, sigma_LL, mass 1, k_B = 1; time in sqrt(m sigma_LL^2 / eps_LL).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+
+from landscape.errors import InputError
+
+SEED_MAX = 2**63 - 1       # seeds are stored as HDF5 int64 attributes
+
+
+def _number(owner: str, name: str, value, low: float, high: float, low_open: bool = False,
+            integer: bool = False, option: str | None = None):
+    """Refuse NaN, infinity, a value outside [low, high] ((low, high] with low_open), or a
+    non-integer where an integer is required; the message names the setting, its
+    command-line option and its range."""
+    label = f"{name} (--{option or name.replace('_', '-')})"
+    kind = "an integer" if integer else "a number"
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"{owner} {label} must be {kind}, got {value!r}")
+    if integer and isinstance(value, float) and not value.is_integer():
+        raise InputError(f"{owner} {label} must be {kind}, got {value!r}")
+    if not math.isfinite(value):
+        raise InputError(f"{owner} {label} must be finite, got {value!r}")
+    left = "(" if low_open else "["
+    if value < low or (low_open and value == low) or value > high:
+        raise InputError(f"{owner} {label} must be in {left}{low:g}, {high:g}], got {value!r}")
+
+
+def check_seed(seed) -> int:
+    """A seed: an integer in [0, 2^63 - 1]."""
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= SEED_MAX:
+        raise InputError(f"seed must be an integer in [0, 2^63 - 1], got {seed!r}")
+    return seed
+
+
+class _Settings:
+    """as_dict / from_dict shared by every settings class."""
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, values: dict):
+        """The dataclass from a stored dict; unknown keys are ignored, missing ones take defaults."""
+        names = {f.name for f in fields(cls)}
+        return cls(**{k: v for k, v in values.items() if k in names})
+
+
+@dataclass(frozen=True)
+class MinimiserSettings(_Settings):
+    """L-BFGS + Newton to max|grad| < gradient_tol, and the MS test's zero-mode tolerance."""
+
+    gradient_tol: float = 1e-10          # eps_LL / sigma_LL
+    zero_tol: float = 1e-8               # |lambda| <= zero_tol * lambda_max is a zero mode
+    max_iterations: int = 10000          # L-BFGS iterations per minimisation
+    max_step: float = 0.1                # largest bubble displacement per step, sigma_LL
+
+    def __post_init__(self):
+        _number("minimiser", "gradient_tol", self.gradient_tol, 0.0, 1e-3, low_open=True)
+        _number("minimiser", "zero_tol", self.zero_tol, 1e-12, 1e-4)
+        _number("minimiser", "max_iterations", self.max_iterations, 1, 10**7, integer=True)
+        _number("minimiser", "max_step", self.max_step, 0.0, 1.0, low_open=True)
+
+
+_MIN = MinimiserSettings()
+
+
+@dataclass(frozen=True)
+class GrowthSettings(_Settings):
+    """Every numerical choice of the growth; all recorded in the catalogue (growth_* attributes).
+
+    The minimiser fields and the same-minimum tolerances are the catalogue's: every
+    process that minimises against a catalogue takes them from here."""
+
+    overlap_factor: float = 0.9        # site rejected if closer than this * r_m to a bubble
+    single_directions: int = 6         # single-contact sites per bubble
+    gradient_tol: float = _MIN.gradient_tol
+    zero_tol: float = _MIN.zero_tol
+    max_iterations: int = _MIN.max_iterations
+    max_step: float = _MIN.max_step
+    energy_tol: float = 1e-7           # same minimum: |dU| below this (eps_LL) ...
+    geometry_tol: float = 1e-5         # ... and sorted pair distances within this (sigma_LL)
+
+    def __post_init__(self):
+        _number("growth", "overlap_factor", self.overlap_factor, 0.0, 1.0, low_open=True)
+        _number("growth", "single_directions", self.single_directions, 0, 360, integer=True)
+        _number("growth", "energy_tol", self.energy_tol, 0.0, 1e-2, low_open=True)
+        _number("growth", "geometry_tol", self.geometry_tol, 0.0, 1e-1, low_open=True)
+        self.minimiser  # validates the minimiser fields
+
+    @property
+    def minimiser(self) -> MinimiserSettings:
+        return MinimiserSettings(self.gradient_tol, self.zero_tol, self.max_iterations, self.max_step)
+
+
+@dataclass(frozen=True)
+class HoppingSettings(_Settings):
+    """Basin hopping: `chains` independent chains of `steps` steps per composition."""
+
+    steps: int = 2000                # steps per chain
+    chains: int = 4                  # independent chains per composition
+    step_size: float = 0.35          # std of the Gaussian displacement, sigma_LL
+    temperature: float = 0.3         # Metropolis temperature, eps_LL
+    swap_probability: float = 0.1    # probability of an S<->L swap move instead
+    pull: float = 0.02               # centroid pull before the tight minimisation, eps_LL/sigma_LL^2; 0 = none
+    seed: int = 0
+
+    def __post_init__(self):
+        _number("basin hopping", "steps", self.steps, 1, 10**8, integer=True)
+        _number("basin hopping", "chains", self.chains, 1, 4096, integer=True)
+        if self.steps * self.chains > 10**9:
+            raise InputError(f"basin hopping: steps x chains = {self.steps * self.chains} exceeds 1e9 "
+                             "(the visit record alone would not fit in memory)")
+        _number("basin hopping", "step_size", self.step_size, 0.0, 5.0, low_open=True)
+        _number("basin hopping", "temperature", self.temperature, 0.0, 10.0, low_open=True)
+        _number("basin hopping", "swap_probability", self.swap_probability, 0.0, 1.0, option="swap")
+        _number("basin hopping", "pull", self.pull, 0.0, 10.0)
+        check_seed(self.seed)
+
+
+PACKING_RANGE = (0.0, 0.89)   # above ~0.9 random non-overlapping placement fails
+
+
+@dataclass(frozen=True)
+class QuenchSettings(_Settings):
+    """Uniform random starts in a square box at area fraction `packing`, then the minimisation."""
+
+    packing: float = 0.3             # area fraction of the box covered by the bubbles
+    pull: float = 0.02               # centroid pull during a first descent, eps_LL/sigma_LL^2; 0 = none
+
+    def __post_init__(self):
+        _number("quench", "packing", self.packing, *PACKING_RANGE, low_open=True)
+        _number("quench", "pull", self.pull, 0.0, 10.0)
+
+
+@dataclass(frozen=True)
+class LangevinSettings(_Settings):
+    """What protocols 1 and 2 share: BAOAB Langevin cooled linearly from t0 to 0 at `rate`."""
+
+    t0: float = 0.2                  # initial temperature, eps_LL / k_B
+    rate: float = 0.1                # cooling rate R, temperature per unit time
+    dt: float = 0.005                # time step
+    gamma: float = 1.0               # Langevin friction
+    packing: float = 0.3             # area fraction of the cell
+
+    def __post_init__(self):
+        owner = type(self).__name__.replace("Settings", "").lower()
+        _number(owner, "t0", self.t0, 0.0, 10.0, low_open=True)
+        _number(owner, "rate", self.rate, 1e-4, 1.0)
+        _number(owner, "dt", self.dt, 0.0, 0.05, low_open=True)
+        _number(owner, "gamma", self.gamma, 0.0, 100.0)
+        _number(owner, "packing", self.packing, *PACKING_RANGE, low_open=True)
+
+
+@dataclass(frozen=True)
+class CoolingSettings(LangevinSettings):
+    """Protocol 1: open boundaries (the cell only sets the initial spread) or closed walls."""
+
+    boundary: str = "open"
+
+    def __post_init__(self):
+        super().__post_init__()
+        if self.boundary not in ("open", "closed"):
+            raise InputError(f"cooling boundary must be open or closed, got {self.boundary!r}")
+
+
+@dataclass(frozen=True)
+class InsertionSettings(LangevinSettings):
+    """Protocol 2: one bubble at a time in `order` (e.g. LLLSSS, or 'random'), closed cell."""
+
+    order: str = "random"
+
+    def __post_init__(self):
+        super().__post_init__()
+        text = self.order.strip()
+        if text.lower() != "random" and (not text or set(text.upper()) - {"S", "L"}):
+            raise InputError(f"insertion order must be a string of S and L (e.g. LLLSSS) or 'random', "
+                             f"got {self.order!r}")

@@ -1,0 +1,59 @@
+"""One validated frozen dataclass per process, with the only default of each setting."""
+import dataclasses
+import math
+
+import pytest
+
+from landscape.errors import InputError
+from landscape.settings import (CoolingSettings, GrowthSettings, HoppingSettings, InsertionSettings,
+                                MinimiserSettings, QuenchSettings, check_seed)
+
+ALL = [MinimiserSettings, GrowthSettings, HoppingSettings, QuenchSettings, CoolingSettings, InsertionSettings]
+
+
+@pytest.mark.parametrize("kind", ALL)
+def test_round_trip_and_frozen(kind):
+    s = kind()
+    assert kind.from_dict(s.as_dict()) == s
+    assert kind.from_dict(dict(s.as_dict(), unknown_key=1)) == s
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        setattr(s, dataclasses.fields(kind)[0].name, 1)
+
+
+def test_growth_minimiser_is_the_minimiser_default():
+    assert GrowthSettings().minimiser == MinimiserSettings()
+
+
+@pytest.mark.parametrize("kind,field", [(k, f.name) for k in ALL for f in dataclasses.fields(k)
+                                        if f.type in ("float", "int")])
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf, 1e300, -1e300])
+def test_non_finite_and_huge_values_are_refused(kind, field, bad):
+    with pytest.raises(InputError, match=field):
+        kind(**{field: bad})
+
+
+def test_messages_name_the_range_and_option():
+    with pytest.raises(InputError, match=r"rate \(--rate\) must be in \[0.0001, 1\]"):
+        CoolingSettings(rate=5)
+    with pytest.raises(InputError, match="--swap"):
+        HoppingSettings(swap_probability=2)
+    with pytest.raises(InputError, match="boundary"):
+        CoolingSettings(boundary="periodic")
+    with pytest.raises(InputError, match="order"):
+        InsertionSettings(order="LLX")
+    with pytest.raises(InputError, match="exceeds 1e9"):
+        HoppingSettings(steps=10**8, chains=100)
+
+
+@pytest.mark.parametrize("seed", [-1, 2**63, 2**70, 1.5, "3", True])
+def test_bad_seeds(seed):
+    with pytest.raises(InputError, match="seed"):
+        check_seed(seed)
+
+
+def test_cli_defaults_are_the_dataclass_defaults():
+    from landscape.cli import build_parser
+    args = build_parser(["complete"]).parse_args(["complete", "x.h5"])
+    h = HoppingSettings()
+    assert (args.steps, args.chains, args.step_size, args.temperature, args.swap, args.pull, args.seed) == \
+        (h.steps, h.chains, h.step_size, h.temperature, h.swap_probability, h.pull, h.seed)
