@@ -76,18 +76,24 @@ def test_extending_reuses_and_matches_a_fresh_build():
                            rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize("name,potential", [("lj12-6_jkr", Potential(12, 6, "jkr"))])
-def test_shipped_catalogue_matches_rebuild(name, potential):
+@pytest.mark.parametrize("name,fixture", [("lj12-6_jkr", "catalog_12_6"), ("lj30-50_jkr", "catalog_30_50")])
+def test_shipped_catalogue_matches_rebuild(name, fixture, request):
+    """A fresh N <= 6 growth gives the shipped clusters: certificates, energies, geometry, parents."""
+    rebuilt = request.getfixturevalue(fixture)
     shipped = read_catalog(os.path.join(SHIPPED, name + ".h5"))
-    assert shipped.potential == potential
+    assert shipped.potential == rebuilt.potential and shipped.settings == rebuilt.settings
     assert shipped.nmax == 7
-    rebuilt = grow(potential, nmax=5, workers=2)
     for key, entry in rebuilt.entries.items():
         other = shipped.entries[key]
         assert len(entry.clusters) == len(other.clusters)
         assert len(entry.variants) == len(other.variants)
-        assert [c.certificate for c in entry.clusters] == [c.certificate for c in other.clusters]
-        assert np.allclose([c.energy for c in entry.clusters], [c.energy for c in other.clusters], rtol=0, atol=1e-9)
+        for a, b in zip(entry.all_minima(), other.all_minima()):
+            assert (a.certificate, a.index, a.variant, a.contact_class) == \
+                (b.certificate, b.index, b.variant, b.contact_class)
+            assert abs(a.energy - b.energy) < 1e-9
+            assert np.allclose(a.positions, b.positions, atol=1e-6)
+            if b.found_by == "growth":
+                assert sorted(a.parents) == sorted(b.parents)
         assert entry.stats == other.stats
 
 
