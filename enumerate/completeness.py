@@ -11,15 +11,26 @@ minimum was first reached, and what was added.
 from __future__ import annotations
 
 import datetime as _dt
+from dataclasses import dataclass
 
 from landscape.basin import hop
 from landscape.cluster import Catalog, CompositionEntry, add_minima
 from landscape.settings import HoppingSettings
 
 
+@dataclass
+class CompositionCheck:
+    """What the check of one composition found: its record and the minima it added."""
+
+    key: tuple[int, int]
+    record: dict
+    new_minima: list
+
+
 def check_composition(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettings,
-                      workers: int = 1) -> dict:
-    """Basin hopping on one composition; adds new minima and sets entry.completeness (returned)."""
+                      workers: int = 1) -> CompositionCheck:
+    """Basin hopping on one composition; adds new minima and appends the check's record to the
+    entry's completeness history."""
     report = hop(entry, catalog.potential, catalog.settings, hopping, workers)
     known_clusters = {k[0] for k in report.visited_known}
     new = report.new_clusters
@@ -29,7 +40,7 @@ def check_composition(catalog: Catalog, entry: CompositionEntry, hopping: Hoppin
     catalogued_before = len(entry.clusters)
     if new:
         add_minima(catalog, (entry.n_s, entry.n_l), new)
-    entry.completeness = {
+    record = {
         **{f"bh_{k}": v for k, v in hopping.as_dict().items()},
         "steps_total": hopping.steps * hopping.chains,
         "catalogued_clusters": catalogued_before,
@@ -44,12 +55,13 @@ def check_composition(catalog: Catalog, entry: CompositionEntry, hopping: Hoppin
         "rejected_fragmented_trials": report.fragmented,
         "ran": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
     }
-    return entry.completeness
+    entry.record_completeness(record)
+    return CompositionCheck((entry.n_s, entry.n_l), record, list(new))
 
 
 def run_completeness(catalog: Catalog, entries: list[CompositionEntry], hopping: HoppingSettings,
-                     workers: int = 1, progress: bool = False) -> list[dict]:
-    """check_composition for each entry, in order; returns their completeness records."""
+                     workers: int = 1, progress: bool = False) -> list[CompositionCheck]:
+    """check_composition for each entry, in order."""
     bar = None
     if progress:
         from tqdm import tqdm

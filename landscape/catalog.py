@@ -88,6 +88,7 @@ def _write_sample(group: h5py.Group, sample: Sample, n: int):
     a["parameters"] = json.dumps(sample.parameters, sort_keys=True)
     a["n_classified"], a["n_unstable"] = sample.classified, sample.n_unstable
     a["n_fragmented"], a["n_unknown"] = sample.n_fragmented, sample.n_unknown
+    a["n_not_placed"] = sample.n_not_placed
     a["created"] = sample.created
     group["index"] = np.arange(1, sample.counts.shape[0] + 1)
     group["count"] = sample.counts.astype(np.int64)
@@ -100,12 +101,19 @@ def _write_sample(group: h5py.Group, sample: Sample, n: int):
 
 def _read_sample(name: str, group: h5py.Group) -> Sample:
     a = group.attrs
-    return Sample(name=name, protocol=_text(a["protocol"]), parameters=json.loads(_text(a["parameters"])),
+    parameters = json.loads(_text(a["parameters"]))
+    n_unstable = int(a["n_unstable"])
+    if "n_not_placed" in a:
+        n_not_placed = int(a["n_not_placed"])
+    else:   # files before n_not_placed counted placement failures as not MS
+        n_not_placed = int(parameters.get("runs_not_placed", 0))
+        n_unstable -= n_not_placed
+    return Sample(name=name, protocol=_text(a["protocol"]), parameters=parameters,
                   seed=int(a["seed"]), runs=int(a["runs"]), counts=group["count"][()],
-                  n_unstable=int(a["n_unstable"]), n_fragmented=int(a["n_fragmented"]),
+                  n_unstable=n_unstable, n_fragmented=int(a["n_fragmented"]),
                   n_unknown=int(a["n_unknown"]), unknown_positions=group["unknown_positions"][()],
                   unknown_certificates=[_text(c) for c in group["unknown_certificates"][()]],
-                  created=_text(a["created"]))
+                  created=_text(a["created"]), n_not_placed=n_not_placed)
 
 
 def _text(value) -> str:
@@ -146,6 +154,8 @@ def write_catalog(catalog: Catalog, path: str) -> None:
                                 **{f"n_{k}": v for k, v in counts.items()},
                                 **{f"stats_{k}": int(entry.stats.get(k, 0)) for k in STAT_KEYS}})
                 g.attrs.update({f"complete_{k}": v for k, v in entry.completeness.items()})
+                if entry.completeness_history:
+                    g.attrs["complete_history"] = json.dumps(entry.completeness_history, sort_keys=True)
                 _write_minima(g, entry.clusters, entry.n)
                 _write_minima(g.create_group("variants"), entry.variants, entry.n)
                 samples = g.create_group("samples")
@@ -161,8 +171,54 @@ def write_catalog(catalog: Catalog, path: str) -> None:
         raise
 
 
+_MINIMA_SHAPES = {  # dataset -> shape in terms of K (minima), N (bubbles)
+    "index": ("K",), "positions": ("K", "N", 2), "species": ("K", "N"), "energy": ("K",),
+    "energy_per_bubble": ("K",), "n_contacts": ("K",), "contacts": ("K", "N", "N"), "class": ("K",),
+    "certificate": ("K",), "hessian_eigenvalues": ("K", "2N"), "gradient_max": ("K",), "ambiguous": ("K",),
+    "parents": ("K",), "found_by": ("K",), "variant": ("K",),
+}
+
+
+def _check_minima(where: str, group, n: int, n_s: int) -> None:
+    """Schema of one set of minima: every dataset present with its shape; species codes 0/1
+    matching the composition; finite positions and energies.  InputError names the first problem."""
+    if not isinstance(group, h5py.Group):
+        raise InputError(f"{where} is not a group")
+    missing = [k for k in _MINIMA_SHAPES if not isinstance(group.get(k), h5py.Dataset)]
+    if missing:
+        raise InputError(f"{where} lacks dataset {missing[0]!r}")
+    K = group["index"].shape[0] if group["index"].ndim == 1 else -1
+    sizes = {"K": K, "N": n, "2N": 2 * n}
+    for name, shape in _MINIMA_SHAPES.items():
+        want = tuple(sizes.get(d, d) for d in shape)
+        if group[name].shape != want:
+            raise InputError(f"{where}/{name} has shape {group[name].shape}, expected {want}")
+    species = group["species"][()]
+    if species.size and (not np.isin(species, (0, 1)).all() or np.any((species == 0).sum(axis=1) != n_s)):
+        raise InputError(f"{where}/species holds codes other than the composition's (0 = S, 1 = L)")
+    for name in ("positions", "energy"):
+        values = group[name][()]
+        if not np.issubdtype(values.dtype, np.floating) or not np.all(np.isfinite(values)):
+            raise InputError(f"{where}/{name} must hold finite floating-point numbers")
+
+
+def _check_composition(path: str, level_name: str, name: str, group) -> tuple[int, int]:
+    where = f"{path}:/{level_name}/{name}"
+    n_s, n_l = parse_composition(name)
+    if level_name != f"N{n_s + n_l}":
+        raise InputError(f"{where}: composition {name} filed under {level_name}")
+    _check_minima(where, group, n_s + n_l, n_s)
+    if "variants" not in group:
+        raise InputError(f"{where} lacks the group 'variants'")
+    _check_minima(where + "/variants", group["variants"], n_s + n_l, n_s)
+    return n_s, n_l
+
+
 def read_catalog(path: str) -> Catalog:
-    """Read a catalogue; InputError if the file is missing, not a catalogue, or damaged."""
+    """Read a catalogue, checking it against its schema; InputError (one line naming the first
+    problem) if the file is missing, not a catalogue, of a newer format, damaged or malformed."""
+    if os.path.isdir(path):
+        raise InputError(f"{path} is a directory, not a catalogue file")
     if not os.path.isfile(path):
         raise InputError(f"no such catalogue file: {path}")
     try:
@@ -170,6 +226,10 @@ def read_catalog(path: str) -> Catalog:
             a = f.attrs
             if _text(a.get("format", "")) != FORMAT:
                 raise InputError(f"{path} is an HDF5 file but not a bubble-cluster catalogue")
+            version = int(a.get("format_version", 0))
+            if not 1 <= version <= FORMAT_VERSION:
+                raise InputError(f"{path} has catalogue format version {version}; this package reads "
+                                 f"1..{FORMAT_VERSION} (upgrade the package)")
             cutoff = float(a["cutoff"])
             potential = Potential(float(a["potential_m"]), float(a["potential_n"]), _text(a["mixing"]),
                                   float(a["ratio"]), math.inf if math.isinf(cutoff) else cutoff)
@@ -177,20 +237,26 @@ def read_catalog(path: str) -> Catalog:
                                                  if k.startswith("growth_")})
             catalog = Catalog(potential, settings, meta={"created": _text(a["created"]),
                                                          "package_version": _text(a["package_version"])})
-            for level in f.values():
+            for level_name, level in f.items():
+                if not isinstance(level, h5py.Group) or not level_name.startswith("N"):
+                    raise InputError(f"{path}:/{level_name} is not a size group (N2, N3, ...)")
                 for name, g in level.items():
-                    n_s, n_l = parse_composition(name)
+                    n_s, n_l = _check_composition(path, level_name, name, g)
                     stats = {k: int(g.attrs[f"stats_{k}"]) for k in STAT_KEYS if f"stats_{k}" in g.attrs}
                     entry = CompositionEntry(n_s, n_l, _read_minima(g), _read_minima(g["variants"]), stats)
                     entry.completeness = {k[len("complete_"):]: _plain(v) for k, v in g.attrs.items()
-                                          if k.startswith("complete_")}
-                    for name, sg in g.get("samples", {}).items():
-                        entry.samples[name] = _read_sample(name, sg)
+                                          if k.startswith("complete_") and k != "complete_history"}
+                    if "complete_history" in g.attrs:
+                        entry.completeness_history = json.loads(_text(g.attrs["complete_history"]))
+                    for sname, sg in g.get("samples", {}).items():
+                        entry.samples[sname] = _read_sample(sname, sg)
                     catalog.entries[(n_s, n_l)] = entry
             return catalog
-    except InputError:
-        raise
-    except (OSError, KeyError, ValueError) as exc:
+    except InputError as exc:
+        if str(exc).startswith(path):
+            raise
+        raise InputError(f"{path}: {exc}") from None
+    except (OSError, KeyError, ValueError, TypeError, AttributeError, IndexError) as exc:
         raise InputError(f"{path} is not a readable catalogue ({type(exc).__name__}: {exc})") from None
 
 

@@ -65,9 +65,11 @@ class Sample:
 
     counts shape (K,): how many runs ended in catalogue cluster index k+1
     (variants count towards their cluster).  Runs that ended in no MS cluster
-    (unstable), in several pieces (fragmented) or in an MS cluster missing from
-    the catalogue (unknown; geometries kept in unknown_positions, shape (U, N, 2))
-    are counted apart.  probability = counts / classified, with binomial
+    (unstable), in several pieces (fragmented), in an MS cluster missing from
+    the catalogue (unknown; geometries kept in unknown_positions, shape (U, N, 2)),
+    or that never started because the bubbles could not be placed in the cell
+    (not_placed) are counted apart: runs = classified + n_unstable + n_fragmented
+    + n_unknown + n_not_placed.  probability = counts / classified, with binomial
     standard error sqrt(p (1 - p) / classified).
     """
 
@@ -83,6 +85,7 @@ class Sample:
     unknown_positions: np.ndarray | None = None
     unknown_certificates: list = field(default_factory=list)
     created: str = ""
+    n_not_placed: int = 0
 
     @property
     def classified(self) -> int:
@@ -105,7 +108,8 @@ class CompositionEntry:
     clusters: list[Cluster] = field(default_factory=list)
     variants: list[Cluster] = field(default_factory=list)
     stats: dict = field(default_factory=empty_stats)
-    completeness: dict = field(default_factory=dict)   # results of the basin-hopping check
+    completeness: dict = field(default_factory=dict)   # the strongest basin-hopping check so far
+    completeness_history: list = field(default_factory=list)   # every check, oldest first
     samples: dict = field(default_factory=dict)        # name -> Sample
 
     @property
@@ -124,6 +128,14 @@ class CompositionEntry:
 
     def all_minima(self) -> list[Cluster]:
         return self.clusters + self.variants
+
+    def record_completeness(self, record: dict) -> None:
+        """Append a completeness record to the history; `completeness` shows the strongest
+        (most steps; the latest among equals), never replaced by a weaker one."""
+        if self.completeness and not self.completeness_history:
+            self.completeness_history.append(dict(self.completeness))   # a file from before histories
+        self.completeness_history.append(dict(record))
+        self.completeness = dict(max(reversed(self.completeness_history), key=lambda r: r.get("steps_total", 0)))
 
 
 @dataclass

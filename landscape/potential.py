@@ -19,6 +19,11 @@ import numpy as np
 from landscape.errors import InputError
 
 MIXING_RULES = ("jkr", "uniform", "cubic")
+# Where the minimiser and the MS test are exercised (tests and shipped catalogues: exponents
+# 6..50, ratios 1..1.4); outside, steep walls or vanishing wells make the tight minimisation
+# unreliable (e.g. 1e9,6 overflows the Hessian, 1000,999 leaves a dimer no stable distance).
+EXPONENT_RANGE = (2.0, 64.0)
+RATIO_MAX = 3.0
 S, L = 0, 1
 SPECIES_NAMES = ("S", "L")
 
@@ -51,10 +56,14 @@ class Potential:
         for name, value in (("m", self.m), ("n", self.n)):
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise InputError(f"exponent {name} must be a positive number, got {value!r}")
+        for name, value in (("m", self.m), ("n", self.n)):
+            if not EXPONENT_RANGE[0] <= value <= EXPONENT_RANGE[1]:
+                raise InputError(f"exponent {name} = {value:g} is outside {EXPONENT_RANGE[0]:g}..{EXPONENT_RANGE[1]:g}, "
+                                 "the range in which the minimiser is validated")
         if self.m == self.n:
             raise InputError(f"exponents must differ (m = n = {self.m:g} is not a valid potential)")
-        if not (math.isfinite(self.ratio) and self.ratio >= 1.0):
-            raise InputError(f"size ratio sigma_L/sigma_S must be a number >= 1, got {self.ratio!r}")
+        if not (math.isfinite(self.ratio) and 1.0 <= self.ratio <= RATIO_MAX):
+            raise InputError(f"size ratio sigma_L/sigma_S must be a number in [1, {RATIO_MAX:g}], got {self.ratio!r}")
         if self.mixing not in MIXING_RULES:
             raise InputError(f"unknown mixing rule {self.mixing!r} (choose from {', '.join(MIXING_RULES)})")
         if not (self.cutoff > 2.0 ** (1.0 / 6.0)):
@@ -95,6 +104,10 @@ class Potential:
         """Delta(m, n) in units of sigma_ij: from V = 0 to the inflection point."""
         m, n = self.m, self.n
         return 2.0 ** (1.0 / 6.0) * (((m + 1.0) / (n + 1.0)) ** (1.0 / (m - n)) - (n / m) ** (1.0 / (m - n)))
+
+    def stiffest_curvature(self) -> float:
+        """max over species pairs of V''(r_m) = eps_ij m n / r_m,ij^2 (eps_LL / sigma_LL^2)."""
+        return float(np.max(self.eps * self.m * self.n / self.r_min**2))
 
     def coefficients(self) -> tuple[float, float]:
         """(A, B) with V = eps [A (s/r)^m - B (s/r)^n]."""

@@ -46,6 +46,20 @@ def _order_array(order: str, n_s: int, n_l: int) -> np.ndarray:
     return np.array([0 if c == "S" else 1 for c in text], dtype=np.int64)
 
 
+def largest_stable_time_step(potential: Potential) -> float:
+    """1 / omega_max, omega_max = sqrt(2 V''(r_m)) the fastest pair vibration (reduced mass 1/2).
+    Velocity Verlet (BAOAB at gamma = 0) is unstable beyond 2 / omega; half of that leaves room
+    for the repulsive wall, stiffer than the well's bottom."""
+    return float(1.0 / np.sqrt(2.0 * potential.stiffest_curvature()))
+
+
+def check_time_step(potential: Potential, dt: float) -> None:
+    limit = largest_stable_time_step(potential)
+    if dt > limit:
+        raise InputError(f"--dt {dt:g} is too large for the stiffest pair of {potential.name()} "
+                         f"(V'' = {potential.stiffest_curvature():.4g} at r_m): use --dt <= {limit:.3g}")
+
+
 def run_seeds(seed: int, runs: int) -> np.ndarray:
     return np.random.SeedSequence(seed).generate_state(runs, dtype=np.uint32).astype(np.int64)
 
@@ -85,6 +99,7 @@ def sample_protocol(entry: CompositionEntry, potential: Potential, settings: Gro
     """Protocol 1 (CoolingSettings) or 2 (InsertionSettings) for `runs` runs; returns the Sample.
     settings: the catalogue's GrowthSettings.  progress(k): k more runs done."""
     check_seed(seed)
+    check_time_step(potential, protocol.dt)
     seeds = run_seeds(seed, runs)
     orders = np.zeros((runs, entry.n), dtype=np.int64)
     if isinstance(protocol, InsertionSettings):

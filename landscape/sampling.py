@@ -24,12 +24,34 @@ from landscape.basin import hop
 from landscape.classify import FRAGMENTED, KNOWN, NEW, Classifier
 from landscape.cluster import CompositionEntry, Sample
 from landscape.composition import species_array
+from landscape.errors import InputError
 from landscape.parallel import map_tasks
 from landscape.potential import Potential
 from landscape.settings import GrowthSettings, HoppingSettings, QuenchSettings, check_seed
 
 BLOCK = 500
 PROTOCOLS = ("quench", "basin-hopping")
+
+
+MIN_CLASSIFIED = 0.01   # default: a sample needs at least 1 % of its runs classified
+
+
+def check_classified(sample: Sample, min_fraction: float = MIN_CLASSIFIED) -> None:
+    """Refuse a sample in which fewer than min_fraction of the runs ended in a catalogued cluster:
+    its probabilities would rest on almost nothing (e.g. every run fragmented)."""
+    if sample.classified < max(1, min_fraction * sample.runs):
+        raise InputError(f"only {sample.classified} of {sample.runs} runs were classified ({sample.n_fragmented} "
+                         f"fragmented, {sample.n_unstable} not MS, {sample.n_unknown} MS but not catalogued, "
+                         f"{sample.n_not_placed} not placed), below {min_fraction:g} of the runs: not stored "
+                         "(--keep-failed stores it anyway)")
+
+
+def check_sample_name(entry: CompositionEntry, name: str) -> None:
+    """A name that is a valid HDF5 group name and not yet taken in the entry."""
+    if "/" in name or not name.strip() or name.strip() in (".", "..") or not name.isprintable():
+        raise InputError(f"sample name {name!r} is not allowed (no '/', not empty, not '.' or '..')")
+    if name in entry.samples:
+        raise InputError(f"{entry.name} already has a sample named {name!r}; choose another --name")
 
 
 def box_side(species: np.ndarray, potential: Potential, packing: float) -> float:
@@ -71,9 +93,9 @@ class Tally:
         positions = np.array([c.positions for c in self.unknown]).reshape(-1, n, 2)
         if self.unplaced:
             parameters = dict(parameters, runs_not_placed=self.unplaced)
-        return Sample(name, protocol, parameters, seed, runs, self.counts.copy(), self.unstable + self.unplaced,
+        return Sample(name, protocol, parameters, seed, runs, self.counts.copy(), self.unstable,
                       self.fragmented, len(self.unknown), positions, [c.certificate for c in self.unknown],
-                      _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
+                      _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"), self.unplaced)
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,7 @@
 """What several commands share: tables, the common options, and their checks."""
 from __future__ import annotations
 
+import contextlib
 import sys
 
 from landscape.errors import InputError
@@ -27,6 +28,21 @@ def cell(v) -> str:
 def progress_wanted(args) -> bool:
     """A progress bar only on a terminal and without --quiet."""
     return not getattr(args, "quiet", False) and sys.stderr.isatty()
+
+
+@contextlib.contextmanager
+def progress_bar(args, total: int, unit: str, desc: str):
+    """A tqdm bar on stderr (only on a terminal, not with --quiet); yields tick(k), k more done,
+    or None when there is no bar."""
+    if not progress_wanted(args):
+        yield None
+        return
+    from tqdm import tqdm
+    bar = tqdm(total=total, unit=unit, desc=desc, leave=False)
+    try:
+        yield lambda k: bar.update(min(k, bar.total - bar.n))
+    finally:
+        bar.close()
 
 
 def add_workers(p):
@@ -83,9 +99,10 @@ def hopping_settings(args) -> HoppingSettings:
 COMPLETE_HEADERS = ["N", "composition", "catalogued", "visited", "new", "new_variants", "steps", "last_new_step"]
 
 
-def completeness_rows(entries, records) -> list[list]:
+def completeness_rows(entries, checks) -> list[list]:
     return [[e.n, e.name, r["catalogued_clusters"], r["visited_catalogued_clusters"], r["new_clusters"],
-             r["new_variants"], r["steps_total"], r["last_new_step"]] for e, r in zip(entries, records)]
+             r["new_variants"], r["steps_total"], r["last_new_step"]]
+            for e, r in zip(entries, (c.record for c in checks))]
 
 
 def counts_table(catalog) -> str:

@@ -31,10 +31,11 @@ def run(args) -> int:
     from enumerate.completeness import run_completeness
     from enumerate.grow import grow
     from landscape.addresses import parse_compositions
-    from landscape.catalog import default_path, read_catalog, write_catalog
+    from landscape.catalog import default_path, read_catalog
     from landscape.errors import InputError
     from landscape.potential import Potential, parse_cutoff, parse_exponents
     from landscape.settings import GrowthSettings
+    from landscape.updates import chain, merge_build, merge_completeness, update_catalog
 
     m, n = parse_exponents(args.potential)
     potential = Potential(m, n, args.mixing, args.ratio, parse_cutoff(args.cutoff))
@@ -61,22 +62,26 @@ def run(args) -> int:
             reuse = existing
     start = time.perf_counter()
     catalog = grow(potential, nmax, compositions, settings, n_workers, reuse=reuse, progress=progress_wanted(args))
-    records = None
+    checks = None
+    merges = [merge_build(out, catalog, fresh=args.fresh)]
     if hopping is not None:
         todo = [e for n in catalog.levels() for e in catalog.at(n) if e.clusters and not e.completeness]
-        records = run_completeness(catalog, todo, hopping, n_workers, progress=progress_wanted(args))
-    write_catalog(catalog, out)
+        checks = run_completeness(catalog, todo, hopping, n_workers, progress=progress_wanted(args))
+        if reuse is not None:
+            merges.append(merge_completeness(out, [c for c in checks if c.key in reuse.entries]))
+    written = update_catalog(out, chain(*merges), computed=catalog)
     elapsed = time.perf_counter() - start
-    print(counts_table(catalog))
-    if records is not None:
+    print(counts_table(written or catalog))
+    if checks is not None:
         print("\nbasin-hopping completeness check:")
-        print(format_table(COMPLETE_HEADERS, completeness_rows(todo, records)))
+        print(format_table(COMPLETE_HEADERS, completeness_rows(todo, checks)))
     grown = sum(e.stats.get("minimisations", 0) for k, e in catalog.entries.items()
                 if reuse is None or k not in reuse.entries)
-    if reuse is not None and grown == 0:
-        print(f"\n{out} already held every requested composition: nothing grown "
+    if written is None:
+        print(f"\n{out} already held every requested composition: nothing grown, the file is untouched "
               "(use --fresh to grow again, or --out for a new file)")
-    print(f"\nwrote {out}  ({potential.name()}, N <= {catalog.nmax}; "
+        return 0
+    print(f"\nwrote {out}  ({potential.name()}, N <= {written.nmax}; "
           f"{grown} minimisations in {elapsed:.1f} s"
           f"{', reused ' + str(len(reuse.entries)) + ' compositions' if reuse else ''})")
     return 0

@@ -16,14 +16,15 @@ def add_arguments(p):
 def run(args) -> int:
     from enumerate.completeness import run_completeness
     from landscape.addresses import select_entries
-    from landscape.catalog import read_catalog, write_catalog
+    from landscape.catalog import read_catalog
+    from landscape.updates import merge_completeness, update_catalog
 
     catalog = read_catalog(args.catalog)
     entries = select_entries(catalog, args.n, args.composition)
     hopping = hopping_settings(args)
-    records = run_completeness(catalog, entries, hopping, workers(args), progress=progress_wanted(args))
-    write_catalog(catalog, args.catalog)
-    rows = completeness_rows(entries, records)
+    checks = run_completeness(catalog, entries, hopping, workers(args), progress=progress_wanted(args))
+    update_catalog(args.catalog, merge_completeness(args.catalog, checks), computed=catalog)
+    rows = completeness_rows(entries, checks)
     print(format_table(COMPLETE_HEADERS, rows))
     found = sum(r[4] + r[5] for r in rows)
     print(f"\n{'no minimum outside the catalogue was found' if not found else f'{found} new minima added (found_by = basin_hopping)'}; "

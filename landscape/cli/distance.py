@@ -16,5 +16,7 @@ def run(args) -> int:
     pa, sa, la = resolve_cluster(args.a, args.scale)
     pb, sb, lb = resolve_cluster(args.b, args.scale)
     al = align(pa, sa, pb, sb)
-    print(f"Delta R = {al.distance:.6f} sigma_LL  ({la} vs {lb}; {'with' if al.reflected else 'without'} reflection)")
+    print(f"Delta R = {al.distance:.6f} sigma_LL  ({la} vs {lb}; {'with' if al.reflected else 'without'} reflection)"
+          + ("" if al.exact else "; approximate: too many permutations for the exact search, "
+             "assignment search used (an upper bound)"))
     return 0

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import time
 
-from landscape.cli._common import add_quiet, add_seed, add_workers, format_table, progress_wanted, seed, workers
+from landscape.cli._common import add_quiet, add_seed, add_workers, format_table, progress_bar, seed, workers
 from landscape.settings import CoolingSettings, InsertionSettings, QuenchSettings
 
 PROTOCOLS = ["quench", "basin-hopping", "cooling", "insertion"]
@@ -32,6 +32,9 @@ def add_arguments(p):
     p.add_argument("--pull", type=float, default=q.pull,
                    help=f"quench/basin-hopping: centroid pull during the first descent, eps_LL/sigma_LL^2 "
                         f"(default {q.pull}; 0 = none)")
+    p.add_argument("--min-classified", type=float, default=None,
+                   help="refuse to store a sample with fewer classified runs than this fraction (default 0.01)")
+    p.add_argument("--keep-failed", action="store_true", help="store the sample even below --min-classified")
     add_workers(p)
     add_quiet(p)
 
@@ -40,37 +43,41 @@ def _given(args, *names) -> dict:
     return {k: getattr(args, k) for k in names if getattr(args, k) is not None}
 
 
-def _check_name(entry, name):
-    from landscape.errors import InputError
-    if "/" in name or not name.strip() or name.strip() in (".", ".."):
-        raise InputError(f"sample name {name!r} is not allowed (no '/', not empty, not '.' or '..')")
-    if name in entry.samples:
-        raise InputError(f"{entry.name} already has a sample named {name!r}; choose another --name")
+def _store(path, catalog, entry, samples, args):
+    """Merge the samples into the file as it is now (under its lock); on a conflict they are kept
+    in a side file (landscape.updates).  Samples with too few classified runs are refused."""
+    from landscape.sampling import MIN_CLASSIFIED, check_classified
+    from landscape.updates import merge_samples, update_catalog
+
+    if not args.keep_failed:
+        for sample in samples.values():
+            check_classified(sample, MIN_CLASSIFIED if args.min_classified is None else args.min_classified)
+
+    certificates = [c.certificate for c in entry.clusters]
+    entry.samples.update(samples)
+    update_catalog(path, merge_samples(path, (entry.n_s, entry.n_l), samples, certificates), computed=catalog)
 
 
 def run(args) -> int:
     from landscape.addresses import one_entry
-    from landscape.catalog import read_catalog, write_catalog
+    from landscape.catalog import read_catalog
     from landscape.errors import InputError
     from landscape.protocols import all_orders, sample_all_orders, sample_protocol
-    from landscape.sampling import hopping_for_runs, sample_basin_hopping, sample_quench
+    from landscape.sampling import check_sample_name, hopping_for_runs, sample_basin_hopping, sample_quench
 
     catalog = read_catalog(args.catalog)
     entry = one_entry(catalog, args.composition, args.catalog)
+    if args.min_classified is not None and not 0 <= args.min_classified <= 1:
+        raise InputError(f"--min-classified must be a fraction in [0, 1], got {args.min_classified}")
     if not 1 <= args.runs <= 10**9:
         raise InputError(f"--runs must be in [1, 1e9], got {args.runs}")
     s = seed(args)
     name = args.name or f"{args.protocol}-seed{s}-runs{args.runs}"
-    _check_name(entry, name)
+    check_sample_name(entry, name)
     n_workers = workers(args)
     pot, growth = catalog.potential, catalog.settings
-    bar = None
-    if progress_wanted(args):
-        from tqdm import tqdm
-        bar = tqdm(total=args.runs, unit="run", desc=f"{args.protocol} {entry.name}", leave=False)
-    tick = (lambda k: bar.update(min(k, bar.total - bar.n))) if bar is not None else None
     start = time.perf_counter()
-    try:
+    with progress_bar(args, args.runs, "run", f"{args.protocol} {entry.name}") as tick:
         if args.protocol == "quench":
             quench = QuenchSettings(**_given(args, "packing", "pull"))
             sample = sample_quench(entry, pot, growth, args.runs, s, name, quench, n_workers, progress=tick)
@@ -86,11 +93,10 @@ def run(args) -> int:
             options = _given(args, "t0", "rate", "dt", "gamma", "packing")
             if args.order.lower() == "all":
                 for o in all_orders(entry.n_s, entry.n_l):
-                    _check_name(entry, f"{name}-{o}")
+                    check_sample_name(entry, f"{name}-{o}")
                 samples = sample_all_orders(entry, pot, growth, InsertionSettings(**options), args.runs, s, name,
                                             n_workers)
-                entry.samples.update(samples)
-                write_catalog(catalog, args.catalog)
+                _store(args.catalog, catalog, entry, samples, args)
                 print(format_table(["order", "sample", "classified", "fragmented", "not_ms", "unknown"],
                                    [[smp.parameters["order"], n, smp.classified, smp.n_fragmented, smp.n_unstable,
                                      smp.n_unknown] for n, smp in samples.items()]))
@@ -99,16 +105,13 @@ def run(args) -> int:
                 return 0
             insertion = InsertionSettings(order=args.order, **options)
             sample = sample_protocol(entry, pot, growth, insertion, args.runs, s, name, n_workers, progress=tick)
-    finally:
-        if bar is not None:
-            bar.close()
-    entry.samples[name] = sample
-    write_catalog(catalog, args.catalog)
+    _store(args.catalog, catalog, entry, {name: sample}, args)
     elapsed = time.perf_counter() - start
     rows = [[c.index, c.energy_per_bubble, c.contact_class, int(k), p, e]
             for c, k, p, e in zip(entry.clusters, sample.counts, sample.probability, sample.stderr)]
     print(format_table(["index", "energy_per_bubble", "class", "count", "probability", "stderr"], rows))
     print(f"\nsample '{name}' of {entry.name}: {sample.runs} runs, {sample.classified} classified, "
           f"{sample.n_fragmented} fragmented, {sample.n_unstable} not MS, {sample.n_unknown} MS but not in the "
-          f"catalogue; seed {sample.seed}; {elapsed:.1f} s")
+          f"catalogue{f', {sample.n_not_placed} not placed (cell too crowded)' if sample.n_not_placed else ''}; "
+          f"seed {sample.seed}; {elapsed:.1f} s")
     return 0

@@ -13,7 +13,8 @@ def test_deleted_cluster_is_found_again_and_flagged(catalog_12_6):
         c.index -= 1
     child = catalog.entries[(3, 2)]
     records = run_completeness(catalog, [entry], HoppingSettings(steps=400, chains=2, seed=5), workers=1)
-    assert records[0]["new_clusters"] == 1   # one new cluster
+    assert records[0].record["new_clusters"] == 1   # one new cluster
+    assert len(records[0].new_minima) == 1
     found = [c for c in entry.clusters if c.found_by == "basin_hopping"]
     assert len(found) == 1 and found[0].certificate == removed.certificate
     assert found[0].index == 2 and abs(found[0].energy - removed.energy) < 1e-9

@@ -17,11 +17,11 @@ def test_protocol1_reproducible_and_every_run_accounted(catalog_12_6):
     one = sample_protocol(*common, closed, 300, 5, "c", workers=1)
     two = sample_protocol(*common, closed, 300, 5, "c", workers=2)
     assert np.array_equal(one.counts, two.counts) and one.n_fragmented == two.n_fragmented
-    assert one.classified + one.n_fragmented + one.n_unstable + one.n_unknown == 300
+    assert one.classified + one.n_fragmented + one.n_unstable + one.n_unknown + one.n_not_placed == 300
     assert one.classified > 200       # a closed cell gathers most runs into one cluster
     assert abs(one.probability.sum() - 1) < 1e-12
     open_ = sample_protocol(*common, CoolingSettings(boundary="open"), 300, 5, "c", workers=1)
-    assert open_.classified + open_.n_fragmented + open_.n_unstable + open_.n_unknown == 300
+    assert open_.classified + open_.n_fragmented + open_.n_unstable + open_.n_unknown + open_.n_not_placed == 300
 
 
 def test_protocol2_reproducible(catalog_12_6):
@@ -30,7 +30,7 @@ def test_protocol2_reproducible(catalog_12_6):
     one = sample_protocol(*common, InsertionSettings(order="LLSS"), 120, 9, "i", workers=1)
     two = sample_protocol(*common, InsertionSettings(order="LLSS"), 120, 9, "i", workers=2)
     assert np.array_equal(one.counts, two.counts)
-    assert one.classified + one.n_fragmented + one.n_unstable + one.n_unknown == 120
+    assert one.classified + one.n_fragmented + one.n_unstable + one.n_unknown + one.n_not_placed == 120
     rnd = sample_protocol(*common, InsertionSettings(order="random"), 120, 9, "i", workers=1)
     assert rnd.parameters["order"] == "random"
 

@@ -1,0 +1,163 @@
+"""Changing a catalogue file without losing anybody's work.
+
+A command computes without holding the file.  To store its result it takes an
+exclusive lock (`fcntl.flock` on the hidden lock file `.NAME.lock` beside the
+catalogue), re-reads the catalogue as it is now (another command may have
+changed it meanwhile), merges its result into that, writes it atomically
+(temporary file, then rename, so a reader never sees a partial file) and
+releases the lock.  flock works between processes of one machine and, on Linux,
+on NFS (where the kernel maps it to a POSIX byte-range lock); on a file system
+without working locks (some FUSE mounts) concurrent writers are not safe.
+
+A merge that cannot be done (a sample name taken meanwhile, a catalogue of
+other parameters at the path) raises Conflict, and the computed result is first
+written to a side file next to the catalogue whose path the message names, so
+nothing computed is ever dropped.
+"""
+from __future__ import annotations
+
+import contextlib
+import datetime as _dt
+import fcntl
+import os
+
+import numpy as np
+
+from landscape.catalog import read_catalog, write_catalog
+from landscape.cluster import Catalog, CompositionEntry, Sample, add_minima
+from landscape.composition import composition_name
+from landscape.errors import InputError
+from landscape.minima_index import MinimaIndex
+
+
+class Conflict(InputError):
+    """The file changed meanwhile in a way this result cannot be merged into."""
+
+
+def lock_path(path: str) -> str:
+    folder, name = os.path.split(os.path.abspath(path))
+    return os.path.join(folder, f".{name}.lock")
+
+
+@contextlib.contextmanager
+def locked(path: str):
+    """Hold the exclusive lock of the catalogue at `path` (waits for other holders)."""
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd = os.open(lock_path(path), os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)   # closing releases the lock
+
+
+def side_file(path: str) -> str:
+    stamp = _dt.datetime.now(_dt.timezone.utc).strftime("%Y%m%dT%H%M%S")
+    stem = path[:-3] if path.endswith(".h5") else path
+    return f"{stem}.unmerged-{stamp}-{os.getpid()}.h5"
+
+
+def update_catalog(path: str, merge, computed: Catalog) -> Catalog | None:
+    """Under the lock: current = the file now (None if absent); write merge(current) unless it
+    returns None (nothing to change; the file is left untouched).  Returns what was written.
+    On Conflict, `computed` (the caller's catalogue holding its result) goes to a side file."""
+    with locked(path):
+        current = read_catalog(path) if os.path.exists(path) else None
+        try:
+            new = merge(current)
+        except Conflict as exc:
+            side = side_file(path)
+            write_catalog(computed, side)
+            raise Conflict(f"{exc}; the computed result is kept in {side}") from None
+        if new is not None:
+            write_catalog(new, path)
+        return new
+
+
+# ------------------------------------------------------------------ the merges
+
+def _entry(current: Catalog | None, path: str, key: tuple[int, int]) -> CompositionEntry:
+    if current is None:
+        raise Conflict(f"{path} was removed meanwhile")
+    if key not in current.entries:
+        raise Conflict(f"{path} no longer holds composition {composition_name(*key)}")
+    return current.entries[key]
+
+
+def _remap_counts(sample: Sample, certificates: list[str], entry: CompositionEntry, path: str) -> Sample:
+    """Counts indexed by the clusters the sample was computed against -> indexed by the entry's
+    clusters now (the completeness check may have added and renumbered clusters meanwhile)."""
+    now = [c.certificate for c in entry.clusters]
+    if now == certificates:
+        return sample
+    where = {cert: k for k, cert in enumerate(now)}
+    lost = [c for c in certificates if c not in where]
+    if lost:
+        raise Conflict(f"{path}: {entry.name} no longer holds cluster {lost[0]} that sample "
+                       f"{sample.name!r} counted (was the catalogue rebuilt?)")
+    counts = np.zeros(len(now), dtype=np.int64)
+    for k, cert in enumerate(certificates):
+        counts[where[cert]] += sample.counts[k]
+    sample.counts = counts
+    sample.parameters = dict(sample.parameters, renumbered_while_sampling=True)
+    return sample
+
+
+def merge_samples(path: str, key: tuple[int, int], samples: dict[str, Sample], certificates: list[str]):
+    """A merge adding new samples to one composition; certificates: its clusters' labels, in
+    index order, when the samples were computed."""
+    def merge(current):
+        entry = _entry(current, path, key)
+        for name in samples:
+            if name in entry.samples:
+                raise Conflict(f"{entry.name} of {path} got a sample named {name!r} meanwhile")
+        for name, sample in samples.items():
+            entry.samples[name] = _remap_counts(sample, certificates, entry, path)
+        return current
+    return merge
+
+
+def merge_completeness(path: str, results: list):
+    """A merge adding completeness results (enumerate.completeness.CompositionCheck).  Minima
+    another writer added meanwhile are not added twice; each record joins its history."""
+    def merge(current):
+        for key, record, minima in ((r.key, r.record, r.new_minima) for r in results):
+            entry = _entry(current, path, key)
+            index = MinimaIndex.of(entry.all_minima(), current.settings)
+            fresh = [m for m in minima if index.add(m)[1]]
+            if fresh:
+                add_minima(current, key, fresh)
+            entry.record_completeness(record)
+        return current
+    return merge
+
+
+def merge_build(path: str, grown: Catalog, fresh: bool = False):
+    """A merge adding grown compositions: absent file -> grown; same parameters -> the file's
+    compositions plus the new ones (None if there is none: the file stays untouched);
+    other parameters -> Conflict.  fresh: grown replaces the file's catalogue."""
+    def merge(current):
+        if current is None or fresh:
+            return grown
+        if current.potential != grown.potential or current.settings != grown.settings:
+            raise Conflict(f"{path} holds a catalogue with other parameters ({current.potential}) now")
+        new_keys = [k for k in grown.entries if k not in current.entries]
+        if not new_keys:
+            return None
+        for k in new_keys:
+            current.entries[k] = grown.entries[k]
+        return current
+    return merge
+
+
+def chain(*merges):
+    """One merge doing each in turn; None (file untouched) only if every one changed nothing."""
+    def merge(current):
+        changed = False
+        for step in merges:
+            result = step(current)
+            if result is not None:
+                current, changed = result, True
+        return current if changed else None
+    return merge
