@@ -27,6 +27,7 @@ import datetime as _dt
 import json
 import math
 import os
+import re
 import tempfile
 
 import h5py
@@ -165,10 +166,20 @@ def write_catalog(catalog: Catalog, path: str) -> None:
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a catalogue is meant to be shared
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.remove(tmp)
+        if isinstance(exc, (OSError, RuntimeError)):   # h5py reports a full disk as RuntimeError
+            raise InputError(f"cannot write {path}: {_reason(exc)}; the file is unchanged") from None
         raise
+
+
+def _reason(exc: BaseException) -> str:
+    """The operating system's words for a failed write ('No space left on device', ...)."""
+    if isinstance(exc, OSError) and exc.strerror:
+        return exc.strerror
+    match = re.search(r"error message = '([^']+)'", str(exc))
+    return match.group(1) if match else str(exc).splitlines()[0]
 
 
 _MINIMA_SHAPES = {  # dataset -> shape in terms of K (minima), N (bubbles)

@@ -37,8 +37,12 @@ def csv_rows(path: str):
         yield number, [p.strip() for p in line.strip().split(",")]
 
 
-def _finite(path: str, number: int, values) -> list[float]:
-    out = [float(v) for v in values]
+def _floats(path: str, number: int, values) -> list[float] | None:
+    """The numbers of a row, None if one is not a number; InputError if one is NaN or infinite."""
+    try:
+        out = [float(v) for v in values]
+    except ValueError:
+        return None
     if not all(math.isfinite(v) for v in out):
         raise InputError(f"{path}:{number}: coordinates must be finite numbers")
     return out
@@ -67,12 +71,12 @@ def _read_csv(path: str, scale: float):
     for number, parts in csv_rows(path):
         if len(parts) != 3:
             raise InputError(f"{path}:{number}: expected 'species,x,y', got {','.join(parts)!r}")
-        try:
-            x, y = _finite(path, number, parts[1:])
-        except ValueError:
-            if not species and not xy:
+        xy_row = _floats(path, number, parts[1:])
+        if xy_row is None:
+            if not species:
                 continue  # header
-            raise InputError(f"{path}:{number}: coordinates must be numbers") from None
+            raise InputError(f"{path}:{number}: coordinates must be numbers")
+        x, y = xy_row
         species.append(_species_code(path, number, parts[0]))
         xy.append((x, y))
     return [_frame(path, species, xy, scale)]
@@ -111,10 +115,10 @@ def _read_extxyz(path: str, scale: float):
             if len(parts) < at:
                 raise InputError(f"{path}:{number}: expected {at} columns, got {len(parts)}")
             p0 = offsets["pos"][0]
-            try:
-                x, y = _finite(path, number, parts[p0:p0 + 2])
-            except ValueError:
-                raise InputError(f"{path}:{number}: coordinates must be numbers") from None
+            xy_row = _floats(path, number, parts[p0:p0 + 2])
+            if xy_row is None:
+                raise InputError(f"{path}:{number}: coordinates must be numbers")
+            x, y = xy_row
             species.append(_species_code(path, number, parts[offsets[kind][0]]))
             xy.append((x, y))
         frames.append(_frame(path, species, xy, scale))
@@ -149,7 +153,7 @@ def read_target(path: str, n_clusters: int) -> np.ndarray:
     for number, parts in csv_rows(path):
         try:
             index, p = int(parts[0]), float(parts[1])
-        except (ValueError, IndexError):
+        except (ValueError, IndexError, OverflowError):
             if not seen:
                 continue  # header
             raise InputError(f"{path}:{number}: expected 'index,probability'") from None

@@ -1,6 +1,8 @@
 """clusters compare: match the clusters of two catalogues, or rank one catalogue's against a measured cluster."""
 from __future__ import annotations
 
+import math
+
 from landscape.cli._common import format_table
 
 
@@ -24,6 +26,8 @@ def run(args) -> int:
     from landscape.coordinates import read_coordinates
     from landscape.errors import InputError
 
+    if not (math.isfinite(args.threshold) and args.threshold > 0):
+        raise InputError(f"--threshold must be a positive finite Delta R in sigma_LL, got {args.threshold}")
     a = read_catalog(args.catalog_a)
     if args.closest_to:
         positions, species = read_coordinates(args.closest_to, args.scale)

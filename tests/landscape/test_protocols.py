@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from landscape.catalog import read_catalog
+from landscape.potential import Potential
 from landscape.protocols import all_orders, fit_order_weights, rerun_sample, sample_protocol
 from landscape.settings import CoolingSettings, InsertionSettings
 
@@ -64,3 +65,13 @@ def test_shipped_samples_reproduce_from_their_seeds(name, sample):
     assert np.array_equal(again.counts, stored.counts)
     assert (again.n_fragmented, again.n_unstable, again.n_unknown) == \
         (stored.n_fragmented, stored.n_unstable, stored.n_unknown)
+
+
+def test_time_step_limit_follows_the_stiffest_pair():
+    from landscape.errors import InputError
+    from landscape.protocols import check_time_step, largest_stable_time_step
+    soft, stiff = Potential(12, 6), Potential(30, 50)
+    assert largest_stable_time_step(stiff) < largest_stable_time_step(soft)
+    check_time_step(stiff, CoolingSettings().dt)          # the default is safe for every shipped potential
+    with pytest.raises(InputError, match="use --dt <="):
+        check_time_step(stiff, 0.03)
