@@ -18,7 +18,11 @@ Layout (documented in README.md):
                          n_unstable, n_fragmented, n_unknown, created; datasets index,
                          count, probability, stderr (K,), unknown_positions (U,N,2),
                          unknown_certificates (U,)
-      attrs complete_*   results of the basin-hopping completeness check
+      attrs complete_*   results of the basin-hopping completeness check (complete_history: all)
+      transition_states/ attrs connect_* (search settings and statistics); datasets positions
+                         (T,N,2), species, energy, hessian_eigenvalues (T,2N), negative_eigenvalue,
+                         gradient_max, certificate, end0_/end1_ kind, index, variant, energy,
+                         degenerate, broken, made ("S0-L3 ..."), found_by, step_agrees, first_start
 Writes go to a temporary file in the same folder, renamed into place at the end.
 """
 from __future__ import annotations
@@ -34,7 +38,7 @@ import h5py
 import numpy as np
 
 from landscape import __version__
-from landscape.cluster import Catalog, Cluster, CompositionEntry, Sample, STAT_KEYS
+from landscape.cluster import Catalog, Cluster, CompositionEntry, End, Sample, STAT_KEYS, TransitionState
 from landscape.composition import composition_name, parse_composition
 from landscape.contacts import CONTACT_RULE
 from landscape.errors import InputError
@@ -43,7 +47,7 @@ from landscape.potential import Potential
 from landscape.settings import GrowthSettings
 
 FORMAT = "bubble-clusters catalogue"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2   # 2: transition_states/ groups (files of version 1 read as without them)
 INDEX_RULE = "1, 2, ... by ascending U/N (rounded to 1e-9), ties by certificate"
 _STR = h5py.string_dtype()
 
@@ -117,6 +121,53 @@ def _read_sample(name: str, group: h5py.Group) -> Sample:
                   created=_text(a["created"]), n_not_placed=n_not_placed)
 
 
+def _pairs_text(pairs, species) -> str:
+    return " ".join(f"{'SL'[species[i]]}{i}-{'SL'[species[j]]}{j}" for i, j in pairs)
+
+
+def _pairs(text: str) -> list:
+    return [tuple(int(part[1:]) for part in pair.split("-")) for pair in text.split()]
+
+
+def _write_transition_states(group: h5py.Group, entry) -> None:
+    tss, n = entry.transition_states, entry.n
+    T = len(tss)
+    group.attrs.update({f"connect_{k}": v for k, v in entry.connect.items()})
+    group["positions"] = np.array([t.positions for t in tss]).reshape(T, n, 2)
+    group["species"] = np.array([t.species for t in tss], dtype=np.int8).reshape(T, n)
+    group["energy"] = np.array([t.energy for t in tss], dtype=float)
+    group["hessian_eigenvalues"] = np.array([t.eigenvalues for t in tss]).reshape(T, 2 * n)
+    group["negative_eigenvalue"] = np.array([t.negative_eigenvalue for t in tss], dtype=float)
+    group["gradient_max"] = np.array([t.gradient_max for t in tss], dtype=float)
+    group.create_dataset("certificate", data=[t.certificate for t in tss], dtype=_STR)
+    for side in (0, 1):
+        group.create_dataset(f"end{side}_kind", data=[t.ends[side].kind for t in tss], dtype=_STR)
+        group[f"end{side}_index"] = np.array([t.ends[side].index for t in tss], dtype=np.int64)
+        group[f"end{side}_variant"] = np.array([t.ends[side].variant for t in tss], dtype=np.int64)
+        group[f"end{side}_energy"] = np.array([t.ends[side].energy for t in tss], dtype=float)
+    group["degenerate"] = np.array([t.degenerate for t in tss], dtype=bool)
+    group.create_dataset("broken", data=[_pairs_text(t.broken, t.species) for t in tss], dtype=_STR)
+    group.create_dataset("made", data=[_pairs_text(t.made, t.species) for t in tss], dtype=_STR)
+    group.create_dataset("found_by", data=[t.found_by for t in tss], dtype=_STR)
+    group["step_agrees"] = np.array([t.step_agrees for t in tss], dtype=bool)
+    group["first_start"] = np.array([t.first_start for t in tss], dtype=np.int64)
+
+
+def _read_transition_states(group: h5py.Group):
+    d = {k: group[k][()] for k in group if isinstance(group[k], h5py.Dataset)}
+    out = []
+    for k in range(d["energy"].shape[0]):
+        ends = tuple(End(_text(d[f"end{s}_kind"][k]), int(d[f"end{s}_index"][k]), int(d[f"end{s}_variant"][k]),
+                         float(d[f"end{s}_energy"][k])) for s in (0, 1))
+        out.append(TransitionState(d["positions"][k].astype(float), d["species"][k].astype(np.int64),
+                                   float(d["energy"][k]), _text(d["certificate"][k]),
+                                   d["hessian_eigenvalues"][k].astype(float), float(d["gradient_max"][k]), ends,
+                                   _pairs(_text(d["broken"][k])), _pairs(_text(d["made"][k])),
+                                   _text(d["found_by"][k]), bool(d["step_agrees"][k]), int(d["first_start"][k])))
+    connect = {k[len("connect_"):]: _plain(v) for k, v in group.attrs.items() if k.startswith("connect_")}
+    return out, connect
+
+
 def _text(value) -> str:
     return value.decode() if isinstance(value, bytes) else str(value)
 
@@ -159,6 +210,8 @@ def write_catalog(catalog: Catalog, path: str) -> None:
                     g.attrs["complete_history"] = json.dumps(entry.completeness_history, sort_keys=True)
                 _write_minima(g, entry.clusters, entry.n)
                 _write_minima(g.create_group("variants"), entry.variants, entry.n)
+                if entry.connect:
+                    _write_transition_states(g.create_group("transition_states"), entry)
                 samples = g.create_group("samples")
                 for sample in entry.samples.values():
                     _write_sample(samples.create_group(sample.name), sample, entry.n)
@@ -259,6 +312,8 @@ def read_catalog(path: str) -> Catalog:
                                           if k.startswith("complete_") and k != "complete_history"}
                     if "complete_history" in g.attrs:
                         entry.completeness_history = json.loads(_text(g.attrs["complete_history"]))
+                    if "transition_states" in g:
+                        entry.transition_states, entry.connect = _read_transition_states(g["transition_states"])
                     for sname, sg in g.get("samples", {}).items():
                         entry.samples[sname] = _read_sample(sname, sg)
                     catalog.entries[(n_s, n_l)] = entry

@@ -101,6 +101,50 @@ class Sample:
         return np.sqrt(p * (1 - p) / max(self.classified, 1))
 
 
+# kinds of the end of a descent from a transition state
+MINIMUM, MISSING, FRAGMENTED, UNSTABLE = "minimum", "missing", "fragmented", "not_ms"
+
+
+@dataclass
+class End:
+    """Where a descent from a TS ends: kind, and for a minimum its index and variant."""
+
+    kind: str
+    index: int = 0
+    variant: int = 0
+    energy: float = np.nan
+    certificate: str = ""
+    cluster: object = None          # the Cluster, for an MS minimum missing from the catalogue
+
+
+@dataclass
+class TransitionState:
+    positions: np.ndarray           # (N, 2) canonical geometry
+    species: np.ndarray             # (N,)
+    energy: float
+    certificate: str                # label of the TS's contact graph
+    eigenvalues: np.ndarray         # (2N,) ascending, the first one negative
+    gradient_max: float
+    ends: tuple                     # (End, End): the - and + descents
+    broken: list                    # contacts of end 0 absent at end 1, (i, j) in stored order
+    made: list                      # contacts of end 1 absent at end 0
+    found_by: str                   # mode / perturbation / double-ended
+    step_agrees: bool               # the check_step descents end in the same minima
+    first_start: int = 0            # the ordinal of the start that first reached it
+
+    @property
+    def degenerate(self) -> bool:
+        a, b = self.ends
+        return a.kind == b.kind == MINIMUM and (a.index, a.variant) == (b.index, b.variant)
+
+    @property
+    def negative_eigenvalue(self) -> float:
+        return float(self.eigenvalues[0])
+
+    def barrier_from(self, side: int) -> float:
+        return self.energy - self.ends[side].energy
+
+
 @dataclass
 class CompositionEntry:
     n_s: int
@@ -111,6 +155,8 @@ class CompositionEntry:
     completeness: dict = field(default_factory=dict)   # the strongest basin-hopping check so far
     completeness_history: list = field(default_factory=list)   # every check, oldest first
     samples: dict = field(default_factory=dict)        # name -> Sample
+    transition_states: list = field(default_factory=list)   # landscape.transition_states.TransitionState
+    connect: dict = field(default_factory=dict)        # settings and statistics of the TS search
 
     @property
     def name(self) -> str:

@@ -82,3 +82,23 @@ def export(catalog, entries, fmt: str, path: str) -> int:
 
     _write_atomic(path, {"extxyz": extxyz, "json": as_json, "csv": as_csv}[fmt])
     return len(rows)
+
+
+def _end_name(end) -> str:
+    if end.kind != "minimum":
+        return end.kind
+    return f"{end.index}" if end.variant == 0 else f"{end.index}v{end.variant}"
+
+
+def transition_state_record(entry, number: int, ts) -> dict:
+    """One transition state as plain values (`clusters query --transition-states`): its number,
+    energies, negative eigenvalue, the two minima it joins (index, 'v' variant, or what the
+    descent ended in) with the barrier from each, the contacts that break and form, and in JSON
+    its positions and species."""
+    from landscape.network import rearrangement_type
+    return {"n": entry.n, "composition": entry.name, "ts": number, "energy": ts.energy,
+            "energy_per_bubble": ts.energy / entry.n, "negative_eigenvalue": ts.negative_eigenvalue,
+            "from": _end_name(ts.ends[0]), "to": _end_name(ts.ends[1]),
+            "barrier_from": ts.barrier_from(0), "barrier_to": ts.barrier_from(1), "degenerate": ts.degenerate,
+            "rearrangement": rearrangement_type(ts), "found_by": ts.found_by,
+            "positions": ts.positions.tolist(), "species": [SPECIES_NAMES[s] for s in ts.species]}

@@ -195,3 +195,68 @@ def probabilities(catalog: Catalog, entry: CompositionEntry, series: list, out: 
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out, dpi=130)
+
+
+def disconnectivity_graph(catalog: Catalog, entry: CompositionEntry, out: str, sample: Sample | None = None,
+                          levels: int = 20):
+    """The composition's disconnectivity graph; leaves labelled by cluster index, coloured by
+    contact class, or by a sample's probability (log colour scale) when one is given."""
+    from matplotlib import cm, colors
+
+    from landscape.disconnectivity import disconnectivity
+
+    dg = disconnectivity(entry, levels)
+    fig, ax = _subplots(figsize=(max(6, 0.28 * len(dg.leaves) + 2), 5))
+    for (x0, y0), (x1, y1) in dg.segments:
+        ax.plot([x0, x1], [y0, y1], color="0.3", lw=0.9)
+    norm = None
+    if sample is not None:
+        p = sample.probability
+        positive = p[p > 0]
+        norm = colors.LogNorm(vmin=max(positive.min(), 1e-4), vmax=positive.max()) if positive.size else None
+    for i, (x, e) in dg.leaves.items():
+        c = entry.clusters[i - 1]
+        if norm is not None:
+            colour = cm.viridis(norm(max(sample.probability[i - 1], norm.vmin)))
+            ax.plot([x], [e], "o", color=colour, ms=6, mec="black", mew=0.4)
+        else:
+            style = CLASS_STYLE[c.contact_class]
+            ax.plot([x], [e], style["marker"], color=style["color"], ms=5)
+        ax.annotate(str(i), (x, e), textcoords="offset points", xytext=(0, -10), ha="center", fontsize=7)
+    if norm is not None:
+        fig.colorbar(cm.ScalarMappable(norm=norm, cmap="viridis"), ax=ax, label=f"probability ({sample.name})")
+    ax.set_xticks([])
+    ax.set_ylabel("energy U (eps_LL)")
+    note = f"; not joined to cluster 1: {', '.join(map(str, dg.left_out))}" if dg.left_out else ""
+    ax.set_title(f"{entry.name}, {_title(catalog)}: {len(entry.transition_states)} transition states{note}",
+                 fontsize=9)
+    for side in ("top", "right", "bottom"):
+        ax.spines[side].set_visible(False)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    return dg
+
+
+def path_profile(entry: CompositionEntry, steps: list, out: str):
+    """Energy profile of a lowest-barrier path: minima and the transition states between them.
+    steps: [(cluster index, ts number or None), ...] as network.lowest_barrier_path gives."""
+    fig, ax = _subplots(figsize=(max(5, 0.9 * len(steps)), 3.8))
+    xs, es, labels = [], [], []
+    for k, (i, ts) in enumerate(steps):
+        if ts is not None:
+            xs.append(2 * k - 1)
+            es.append(entry.transition_states[ts - 1].energy)
+            labels.append(f"TS {ts}")
+        xs.append(2 * k)
+        es.append(entry.clusters[i - 1].energy)
+        labels.append(str(i))
+    ax.plot(xs, es, "-", color="0.5")
+    for x, e, label in zip(xs, es, labels):
+        ax.plot([x], [e], "o" if not label.startswith("TS") else "^", color="tab:blue" if not label.startswith("TS")
+                else "tab:red")
+        ax.annotate(label, (x, e), textcoords="offset points", xytext=(0, 6), ha="center", fontsize=8)
+    ax.set_xticks([])
+    ax.set_ylabel("energy U (eps_LL)")
+    ax.set_title(f"{entry.name}: lowest-barrier path {steps[0][0]} -> {steps[-1][0]}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)

@@ -195,3 +195,40 @@ class InsertionSettings(LangevinSettings):
         if text.lower() != "random" and (not text or set(text.upper()) - {"S", "L"}):
             raise InputError(f"insertion order must be a string of S and L (e.g. LLLSSS) or 'random', "
                              f"got {self.order!r}")
+
+
+@dataclass(frozen=True)
+class ConnectSettings(_Settings):
+    """The transition-state search of a composition (landscape.transition_states).
+
+    From every catalogued minimum, eigenvector following starts along every non-trivial Hessian
+    mode in both directions, plus `perturbations` starts per minimum from a Gaussian displacement
+    (std `perturbation_size`) along a random direction; then double-ended searches between
+    components of the network that are still apart."""
+
+    perturbations: int = 2           # random starts per minimum
+    perturbation_size: float = 0.15  # sigma_LL
+    push: float = 0.02               # first displacement along the followed mode, sigma_LL
+    trust: float = 0.05              # initial trust radius (largest bubble step), sigma_LL
+    trust_max: float = 0.2           # sigma_LL
+    max_iterations: int = 500        # eigenvector-following steps per search
+    descent_step: float = 0.01       # step off the TS along +/- its negative mode, sigma_LL
+    check_step: float = 0.003        # the same with a smaller step: both must end alike
+    descent_max_step: float = 0.02   # largest bubble step of the descents, sigma_LL
+    images: int = 12                 # images of a double-ended (nudged elastic band) search
+    pairs: int = 3                   # double-ended pairs tried per unconnected component
+    seed: int = 0
+
+    def __post_init__(self):
+        _number("connect", "perturbations", self.perturbations, 0, 10**4, integer=True)
+        _number("connect", "perturbation_size", self.perturbation_size, 0.0, 1.0, low_open=True)
+        _number("connect", "push", self.push, 0.0, 0.5, low_open=True)
+        _number("connect", "trust", self.trust, 0.0, 0.5, low_open=True)
+        _number("connect", "trust_max", self.trust_max, self.trust, 1.0)
+        _number("connect", "max_iterations", self.max_iterations, 1, 10**5, integer=True)
+        _number("connect", "descent_step", self.descent_step, 1e-4, 0.1)
+        _number("connect", "check_step", self.check_step, 1e-4, 0.1)
+        _number("connect", "descent_max_step", self.descent_max_step, 1e-3, 0.5)
+        _number("connect", "images", self.images, 3, 200, integer=True)
+        _number("connect", "pairs", self.pairs, 0, 100, integer=True)
+        check_seed(self.seed)

@@ -133,6 +133,23 @@ def merge_completeness(path: str, results: list):
     return merge
 
 
+def merge_transition_states(path: str, results: list):
+    """A merge storing the transition states of landscape.transition_states.connect (replacing
+    those the file held for the composition), with the minima the search added.  The file's
+    composition must still hold the minima the search started from."""
+    def merge(current):
+        for r in results:
+            entry = _entry(current, path, r.key)
+            if [c.certificate for c in entry.all_minima()] != r.searched:
+                raise Conflict(f"{entry.name} of {path} changed while its transition states were searched")
+            if r.new_minima:
+                add_minima(current, r.key, r.new_minima)
+            entry.transition_states = r.transition_states
+            entry.connect = dict(r.stats)
+        return current
+    return merge
+
+
 def merge_build(path: str, grown: Catalog, fresh: bool = False):
     """A merge adding grown compositions: absent file -> grown; same parameters -> the file's
     compositions plus the new ones (None if there is none: the file stays untouched);

@@ -32,6 +32,8 @@ COMMANDS = {
     "compare": ("compare", "match clusters across two catalogues, or rank them against a measured one"),
     "gap": ("gap", "peripheral gap of the (12,6)-hyperstatic cluster against well width"),
     "export": ("export", "write clusters as extxyz, json or csv"),
+    "connect": ("connect", "find every transition state between the catalogued minima and store the network"),
+    "paths": ("paths", "the lowest-barrier path between two clusters, through stored transition states"),
 }
 
 

@@ -3,16 +3,18 @@ from __future__ import annotations
 
 import os
 
-KINDS = ["energy-probability", "counts", "gallery", "potential", "probabilities"]
+KINDS = ["energy-probability", "counts", "gallery", "potential", "probabilities", "disconnectivity"]
 
 
 def add_arguments(p):
     p.add_argument("catalog", help="catalogue file (.h5)")
     p.add_argument("--kind", required=True, choices=KINDS,
                    help="gallery (every cluster of a composition), potential (pair potentials), counts (per N), "
-                        "energy-probability (a sample against U/N), probabilities (several samples by index)")
+                        "energy-probability (a sample against U/N), probabilities (several samples by index), "
+                        "disconnectivity (the transition-state network; --sample colours it)")
     p.add_argument("--composition", default=None, help="gallery, energy-probability, probabilities: e.g. 3S3L")
-    p.add_argument("--sample", default=None, help="energy-probability: the sample (default: the last by name)")
+    p.add_argument("--sample", default=None,
+                   help="energy-probability: the sample (default: the last by name); disconnectivity: colour by it")
     p.add_argument("--samples", default=None, help="probabilities: NAME or CATALOG:NAME, comma separated")
     p.add_argument("--out", default=None, help="figure file, .png, .svg or .pdf (default <catalog>_<kind>.png)")
 
@@ -43,6 +45,16 @@ def run(args) -> int:
         plots.pair_potentials(catalog, out)
         return _wrote(out)
     entry = one_entry(catalog, args.composition, args.catalog)
+    if args.kind == "disconnectivity":
+        if not entry.connect:
+            raise InputError(f"{entry.name} has no transition states; run 'clusters connect' first")
+        if args.sample is not None and args.sample not in entry.samples:
+            raise InputError(f"no sample {args.sample!r} in {entry.name}")
+        out = args.out or f"{stem}_{entry.name}_disconnectivity.png"
+        dg = plots.disconnectivity_graph(catalog, entry, out, entry.samples.get(args.sample))
+        if dg.left_out:
+            print(f"not joined to cluster 1 (left out): {' '.join(map(str, dg.left_out))}")
+        return _wrote(out)
     if args.kind == "energy-probability":
         if not entry.samples:
             raise InputError(f"{entry.name} has no sample yet; run 'clusters sample' first")

@@ -9,6 +9,8 @@ import sys
 from landscape.cli._common import format_table
 
 KEYS = ["n", "composition", "index", "energy_per_bubble", "n_contacts", "class", "certificate"]
+TS_KEYS = ["n", "composition", "ts", "energy", "negative_eigenvalue", "from", "to", "barrier_from", "barrier_to",
+           "degenerate", "rearrangement", "found_by"]
 
 
 def add_arguments(p):
@@ -18,6 +20,8 @@ def add_arguments(p):
     p.add_argument("--class", dest="klass", default=None, help="isostatic, hyperstatic or hypostatic")
     p.add_argument("--sample", default=None,
                    help="add this sample's probability and stderr columns (needs --composition)")
+    p.add_argument("--transition-states", action="store_true",
+                   help="one row per stored transition state instead (clusters connect)")
     p.add_argument("--format", default="table", choices=["table", "json", "csv"], help="output format (default table)")
 
 
@@ -26,7 +30,7 @@ def run(args) -> int:
     from landscape.catalog import read_catalog
     from landscape.contacts import HYPERSTATIC, HYPOSTATIC, ISOSTATIC
     from landscape.errors import InputError
-    from landscape.export import cluster_record
+    from landscape.export import cluster_record, transition_state_record
 
     catalog = read_catalog(args.catalog)
     if args.n is not None and args.n not in catalog.levels():
@@ -45,8 +49,13 @@ def run(args) -> int:
         sample = want.samples[args.sample]
     keys = KEYS + (["probability", "stderr", "found_by"] if sample is not None else [])
     entries = [want] if want is not None else select_entries(catalog, args.n)
-    records = [cluster_record(e, c, sample) for e in entries if args.n is None or e.n == args.n
-               for c in e.clusters if args.klass is None or c.contact_class == args.klass]
+    if args.transition_states:
+        keys = TS_KEYS
+        records = [transition_state_record(e, k, ts) for e in entries if args.n is None or e.n == args.n
+                   for k, ts in enumerate(e.transition_states, start=1)]
+    else:
+        records = [cluster_record(e, c, sample) for e in entries if args.n is None or e.n == args.n
+                   for c in e.clusters if args.klass is None or c.contact_class == args.klass]
     if args.format == "json":
         print(json.dumps(records, indent=1))
     elif args.format == "csv":

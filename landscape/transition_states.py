@@ -1,0 +1,280 @@
+"""Every transition state between the catalogued minima of a composition, and what it joins.
+
+A *transition state* (TS) is a stationary point with max|grad| < gradient_tol (the minima's
+tolerance, 1e-10) whose full 2N x 2N Hessian has exactly one negative eigenvalue (below
+-zero_tol x lambda_max), exactly three zero modes (|lambda| <= zero_tol x lambda_max: two
+translations and the rotation) and all others positive: the MS test's tolerances.
+
+Search (ConnectSettings), for every minimum (clusters and variants):
+  1. eigenvector following (landscape.saddle) from the minimum pushed `push` along each of its
+     2N - 3 non-trivial Hessian modes, both ways;
+  2. `perturbations` starts from a Gaussian displacement of the minimum, following the mode
+     nearest a random direction (minimum k draws from SeedSequence(seed).spawn(minima)[k]);
+  3. for components of the network still apart: a climbing-image nudged elastic band between
+     the nearest minima (Delta R) of that component and the global minimum's, then eigenvector
+     following from its highest image along the band's tangent.
+Connection: from each TS, a step of `descent_step` along +/- its negative eigenvector, then the
+tight minimisation (bubble steps capped at `descent_max_step`) and the catalogue's look-up; the
+same with `check_step` must end in the same minima (step_agrees).  An end is a catalogued
+minimum (index, variant), an MS minimum missing from the catalogue (added to it, found_by =
+transition_search), fragmented, or not MS.  Transition states are the same under the
+same-minimum rule (landscape.minima_index: label of the contact graph, energy, sorted pair
+distances), so a TS found from both of its minima is stored once; a TS whose two ends are the
+same minimum (a permutational or mirror copy) is kept and marked degenerate.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from landscape.classify import KNOWN, NEW, Classifier
+from landscape.cluster import (FRAGMENTED, MINIMUM, MISSING, UNSTABLE, Catalog, CompositionEntry, End,
+                               TransitionState, add_minima)
+from landscape.contacts import contact_matrix
+from landscape.labels import canonical_form, certificate
+from landscape.minima_index import MinimaIndex
+from landscape.minimize import minimize
+from landscape.network import connected_components
+from landscape.parallel import Pool
+from landscape.saddle import CONVERGED, follow_mode, nudged_elastic_band, projected_modes, search_batch
+from landscape.settings import ConnectSettings
+
+
+
+def hessian_index(x: np.ndarray, species: np.ndarray, potential, zero_tol: float):
+    """(negative, zero, positive) eigenvalue counts of the full Hessian at x (2N,), judged
+    relative to lambda_max, and the eigenvalues (ascending)."""
+    from landscape.hessian import hessian
+    w = np.linalg.eigvalsh(hessian(x, species, *potential.tables()))
+    scale = max(abs(w[0]), abs(w[-1]))
+    zero = np.abs(w) <= zero_tol * scale
+    return int(np.count_nonzero((w < 0) & ~zero)), int(np.count_nonzero(zero)), \
+        int(np.count_nonzero((w > 0) & ~zero)), w
+
+
+def _descend(x, direction, step, classifier, species, max_step):
+    m = classifier.minimiser
+    y, u, gmax, _, _ = minimize(x + step * direction, species, *classifier.potential.tables(), m.gradient_tol,
+                                m.max_iterations, max_step)
+    return y, classifier.classify(y, u, gmax, species)
+
+
+def _end(outcome) -> End:
+    if outcome.kind == KNOWN:
+        return End(MINIMUM, outcome.index, outcome.variant, outcome.energy)
+    if outcome.kind == NEW:
+        return End(MISSING, energy=outcome.energy, certificate=outcome.cluster.certificate, cluster=outcome.cluster)
+    return End(FRAGMENTED if outcome.kind == "fragmented" else UNSTABLE, energy=outcome.energy)
+
+
+def _same_end(a: End, b: End) -> bool:
+    if a.kind != b.kind:
+        return False
+    if a.kind == MINIMUM:
+        return (a.index, a.variant) == (b.index, b.variant)
+    if a.kind == MISSING:
+        return a.certificate == b.certificate and abs(a.energy - b.energy) < 1e-7
+    return True
+
+
+def judge_and_connect(x: np.ndarray, u: float, gmax: float, species: np.ndarray, classifier: Classifier,
+                      settings: ConnectSettings, found_by: str, first_start: int) -> TransitionState | None:
+    """The TS at x (2N,) with its two descents, or None if x is not a transition state."""
+    potential = classifier.potential
+    if not gmax < classifier.minimiser.gradient_tol:
+        return None
+    neg, zero, _, w = hessian_index(x, species, potential, classifier.minimiser.zero_tol)
+    if neg != 1 or zero != 3:
+        return None
+    values, vectors = projected_modes(x, species, *potential.tables())
+    v = vectors[:, 0]
+    ends, checks, configs = [], [], []
+    for sign in (-1.0, 1.0):
+        y, outcome = _descend(x, sign * v, settings.descent_step, classifier, species, settings.descent_max_step)
+        ends.append(_end(outcome))
+        configs.append(y)
+        checks.append(_end(_descend(x, sign * v, settings.check_step, classifier, species,
+                                    settings.descent_max_step)[1]))
+    N = species.shape[0]
+    adjacency = contact_matrix(x.reshape(N, 2), species, potential)
+    label, order, canonical = canonical_form(x.reshape(N, 2), species, adjacency)
+    a0 = contact_matrix(configs[0].reshape(N, 2), species, potential)[np.ix_(order, order)]
+    a1 = contact_matrix(configs[1].reshape(N, 2), species, potential)[np.ix_(order, order)]
+    pairs = [(i, j) for i in range(N) for j in range(i + 1, N)]
+    return TransitionState(canonical, species[order].copy(), float(u), label, w, float(gmax), tuple(ends),
+                           [p for p in pairs if a0[p] and not a1[p]], [p for p in pairs if a1[p] and not a0[p]],
+                           found_by, all(_same_end(e, c) for e, c in zip(ends, checks)), first_start)
+
+
+@dataclass(frozen=True)
+class SearchTask:
+    """Every single-ended search from one minimum."""
+
+    classifier: Classifier
+    settings: ConnectSettings
+    positions: np.ndarray          # (N, 2) the minimum
+    species: np.ndarray            # (N,)
+    minimum: int                   # its position among the composition's minima (fixes its seed)
+    n_minima: int
+    first_start: int               # ordinal of its first start within the composition
+
+
+def searches_per_minimum(n: int, settings: ConnectSettings) -> int:
+    return 2 * (2 * n - 3) + settings.perturbations
+
+
+def search_from_minimum(task: SearchTask) -> tuple[int, list]:
+    """(searches converged, [TransitionState, ...]) from one minimum, in start order."""
+    s, species, potential = task.settings, task.species, task.classifier.potential
+    x = task.positions.ravel().copy()
+    values, vectors = projected_modes(x, species, *potential.tables())
+    starts, directions, kinds = [], [], []
+    for k in range(vectors.shape[1]):
+        for sign in (1.0, -1.0):
+            starts.append(x + s.push * sign * vectors[:, k])
+            directions.append(sign * vectors[:, k])
+            kinds.append("mode")
+    rng = np.random.default_rng(np.random.SeedSequence(s.seed).spawn(task.n_minima)[task.minimum])
+    for _ in range(s.perturbations):
+        starts.append(x + rng.normal(0.0, s.perturbation_size, x.shape))
+        directions.append(rng.normal(0.0, 1.0, x.shape))
+        kinds.append("perturbation")
+    xs, us, gs, status = search_batch(np.array(starts), np.array(directions), species, *potential.tables(),
+                                      task.classifier.minimiser.gradient_tol, s.max_iterations, s.trust, s.trust_max)
+    found = []
+    for k in range(len(starts)):
+        if status[k] == CONVERGED:
+            ts = judge_and_connect(xs[k], us[k], gs[k], species, task.classifier, s, kinds[k], task.first_start + k)
+            if ts is not None:
+                found.append(ts)
+    return int(np.count_nonzero(status == CONVERGED)), found
+
+
+@dataclass
+class ConnectResult:
+    """The transition states of one composition and how the search went."""
+
+    key: tuple[int, int]
+    transition_states: list
+    new_minima: list                               # MS minima the descents found outside the catalogue
+    stats: dict = field(default_factory=dict)
+    searched: list = field(default_factory=list)   # certificates of the minima searched from, in order
+
+
+def _double_ended(entry, classifier, settings, index, found, start_ordinal):
+    """NEB + eigenvector following between the components still apart; adds to found."""
+    from landscape.distance import align
+    tried = hits = 0
+    species = entry.clusters[0].species
+    for _ in range(len(entry.clusters)):
+        parts = connected_components(entry, found)
+        if len(parts) < 2:
+            break
+        progress = False
+        main = parts[0]
+        for part in parts[1:]:
+            pairs = sorted(((align(entry.clusters[a - 1].positions, species, entry.clusters[b - 1].positions,
+                                   species).distance, a, b) for a in part for b in main))[:settings.pairs]
+            for _, a, b in pairs:
+                tried += 1
+                ca, cb = entry.clusters[a - 1], entry.clusters[b - 1]
+                al = align(ca.positions, species, cb.positions, species)
+                ends = ca.positions.ravel(), al.aligned_b.ravel()
+                path = np.array([ends[0] + t * (ends[1] - ends[0]) for t in np.linspace(0, 1, settings.images)])
+                # band moves and trust radii in units of the well width: a short-ranged well
+                # (0.057 sigma for (30,50)) needs steps finer than the single-ended defaults
+                width = classifier.potential.well_width()
+                top = nudged_elastic_band(path, species, *classifier.potential.tables(), 1.0, 1000, 1e-3,
+                                          0.05 * width)
+                tangent = path[top + 1] - path[top - 1]
+                x, u, g, _, status = follow_mode(path[top].copy(), tangent, species, *classifier.potential.tables(),
+                                                 classifier.minimiser.gradient_tol, settings.max_iterations,
+                                                 0.05 * width, 0.2 * width)
+                if status != CONVERGED:
+                    continue
+                ts = judge_and_connect(x, u, g, species, classifier, settings, "double-ended", start_ordinal + tried)
+                if ts is not None and index.add(ts)[1]:
+                    found.append(ts)
+                    hits += 1
+                    progress = True
+                    break
+        if not progress:
+            break
+    return tried, hits
+
+
+def connect_composition(catalog: Catalog, entry: CompositionEntry, settings: ConnectSettings,
+                        workers: int = 1) -> ConnectResult:
+    """Search every TS of one composition; MS minima missing from the catalogue are added to it
+    (renumbering the composition) and every end refers to the final numbering."""
+    classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings)
+    minima = entry.all_minima()
+    searched = [c.certificate for c in minima]
+    per = searches_per_minimum(entry.n, settings)
+    tasks = [SearchTask(classifier, settings, c.positions, c.species, k, len(minima), k * per)
+             for k, c in enumerate(minima)]
+    with Pool(workers) as pool:
+        results = list(pool.map(search_from_minimum, tasks, chunksize=1))
+    index = MinimaIndex.of((), catalog.settings)
+    found = [ts for _, batch in results for ts in batch if index.add(ts)[1]]
+    starts = per * len(minima)
+    before = len(connected_components(entry, found))
+    tried, hits = _double_ended(entry, classifier, settings, index, found, starts)
+    # minima outside the catalogue: add them (renumbering the composition), then let every end
+    # name its minimum in the final numbering
+    missing = MinimaIndex.of((), catalog.settings)
+    for ts in found:
+        for end in ts.ends:
+            if end.kind == MINIMUM:
+                end.cluster = _lookup(minima, end)
+            elif end.kind == MISSING:
+                end.cluster.found_by = "transition_search"
+                missing.add(end.cluster)
+    if len(missing):
+        add_minima(catalog, (entry.n_s, entry.n_l), missing.items)
+    final = MinimaIndex.of(entry.all_minima(), catalog.settings)
+    for ts in found:
+        for end in ts.ends:
+            if end.cluster is not None:
+                c = end.cluster
+                hit = final.items[final.find(c.certificate, c.energy, c.positions, c.species)]
+                end.kind, end.index, end.variant, end.energy, end.cluster = MINIMUM, hit.index, hit.variant, \
+                    hit.energy, None
+    parts = connected_components(entry, found)
+    last = 0.9 * starts
+    stats = {"minima": len(minima), "starts": starts, "converged": sum(c for c, _ in results),
+             "transition_states": len(found), "degenerate": sum(ts.degenerate for ts in found),
+             "new_in_last_10_percent_of_starts": sum(ts.first_start >= last for ts in found
+                                                     if ts.found_by != "double-ended"),
+             "components_before_double_ended": before, "components": len(parts),
+             "unconnected_clusters": " ".join(str(i) for p in parts[1:] for i in sorted(p)),
+             "double_ended_tried": tried, "double_ended_found": hits, "new_minima": len(missing),
+             "step_disagreements": sum(not ts.step_agrees for ts in found),
+             "ran": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")}
+    found.sort(key=lambda ts: (round(ts.energy, 9), ts.certificate))
+    return ConnectResult((entry.n_s, entry.n_l), found, list(missing.items), stats, searched)
+
+
+def _lookup(minima, end: End):
+    """The cluster an end named before any renumbering."""
+    for c in minima:
+        if (c.index, c.variant) == (end.index, end.variant):
+            return c
+    raise KeyError((end.index, end.variant))
+
+
+def connect(catalog: Catalog, entries: list[CompositionEntry], settings: ConnectSettings, workers: int = 1,
+            progress=None) -> list[ConnectResult]:
+    """connect_composition for each entry, storing its TS and statistics on the entry."""
+    out = []
+    for entry in entries:
+        result = connect_composition(catalog, entry, settings, workers)
+        result.stats = {**{f"settings_{k}": v for k, v in settings.as_dict().items()}, **result.stats}
+        entry.transition_states = result.transition_states
+        entry.connect = result.stats
+        out.append(result)
+        if progress is not None:
+            progress(1)
+    return out
