@@ -7,9 +7,13 @@ from landscape.cli._common import format_table
 def add_arguments(p):
     p.add_argument("catalog", help="catalogue file (.h5) with transition states (clusters connect)")
     p.add_argument("--composition", required=True, help="the composition, e.g. 3S3L")
-    p.add_argument("--from", dest="start", type=int, required=True, help="cluster index to start from")
-    p.add_argument("--to", dest="end", type=int, required=True, help="cluster index to reach")
+    p.add_argument("--from", dest="start", type=int, default=None, help="cluster index to start from")
+    p.add_argument("--to", dest="end", type=int, default=None, help="cluster index to reach")
     p.add_argument("--plot", default=None, help="also draw the energy profile to this file (.png, .svg)")
+    p.add_argument("--barriers", action="store_true",
+                   help="instead: every cluster's barrier to the global minimum (cluster 1)")
+    p.add_argument("--sample", default=None, help="with --barriers: the sample's probabilities beside them, "
+                                                  "and their Spearman correlation with the barrier")
 
 
 def run(args) -> int:
@@ -22,6 +26,10 @@ def run(args) -> int:
     entry = one_entry(catalog, args.composition, args.catalog)
     if not entry.connect:
         raise InputError(f"{entry.name} of {args.catalog} has no transition states; run 'clusters connect' first")
+    if args.barriers:
+        return _barriers(entry, args.sample)
+    if args.start is None or args.end is None:
+        raise InputError("paths needs --from and --to (or --barriers)")
     steps = lowest_barrier_path(entry, args.start, args.end)
     rows, highest = [], -float("inf")
     for i, ts in steps:
@@ -39,4 +47,33 @@ def run(args) -> int:
         from landscape import plots
         plots.path_profile(entry, steps, args.plot)
         print(f"wrote {args.plot}")
+    return 0
+
+
+def _barriers(entry, sample_name) -> int:
+    from scipy.stats import spearmanr
+
+    from landscape.errors import InputError
+    from landscape.network import barriers_to_global_minimum
+
+    if sample_name is not None and sample_name not in entry.samples:
+        raise InputError(f"no sample {sample_name!r} in {entry.name}")
+    sample = entry.samples.get(sample_name)
+    barriers = barriers_to_global_minimum(entry)
+    rows, pairs = [], []
+    for c in entry.clusters:
+        b = barriers.get(c.index)
+        row = [c.index, c.energy_per_bubble, c.contact_class, "not connected" if b is None else b]
+        if sample is not None:
+            p = float(sample.probability[c.index - 1])
+            row.append(p)
+            if b is not None and c.index != 1:
+                pairs.append((b, p))
+        rows.append(row)
+    print(format_table(["index", "energy_per_bubble", "class", "barrier_to_1"] + (["probability"] if sample else []),
+                       rows))
+    if sample is not None and len(pairs) > 2:
+        rho, pval = spearmanr([b for b, _ in pairs], [p for _, p in pairs])
+        print(f"\nSpearman rank correlation of probability with the barrier to cluster 1 "
+              f"(clusters 2.. joined to 1, sample '{sample_name}'): rho = {rho:.3f}, p-value = {pval:.3g}")
     return 0
