@@ -260,3 +260,53 @@ def path_profile(entry: CompositionEntry, steps: list, out: str):
     ax.set_title(f"{entry.name}: lowest-barrier path {steps[0][0]} -> {steps[-1][0]}", fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=130)
+
+
+def thermo(catalog: Catalog, entry: CompositionEntry, temperatures, out: str):
+    """p_i(T) of every cluster (the ones that lead somewhere in the range labelled) and C(T)."""
+    from landscape.thermodynamics import heat_capacity, occupation
+
+    T = np.asarray(temperatures)
+    p = occupation(entry, T, catalog.settings.zero_tol)
+    C = heat_capacity(entry, T, catalog.settings.zero_tol)
+    fig, (top, bottom) = _subplots(2, 1, figsize=(6.5, 6), sharex=True)
+    leaders = sorted(set(np.argmax(p, axis=1)) | set(np.argsort(-p[-1])[:3]))
+    for k in range(p.shape[1]):
+        style = CLASS_STYLE[entry.clusters[k].contact_class]
+        lead = k in leaders
+        top.plot(T, p[:, k], color=style["color"], lw=1.6 if lead else 0.6, alpha=1.0 if lead else 0.5)
+        if lead:
+            j = int(np.argmax(p[:, k]))
+            top.annotate(str(k + 1), (T[j], p[j, k]), textcoords="offset points", xytext=(2, 3), fontsize=7)
+    top.set_yscale("log")
+    top.set_ylim(1e-4, 1.05)
+    top.set_ylabel("p_i(T) (harmonic)")
+    top.set_title(f"{entry.name}, {_title(catalog)}: harmonic superposition (red: hyperstatic)", fontsize=9)
+    bottom.plot(T, C, color="black")
+    bottom.set_xlabel("k_B T (eps_LL)")
+    bottom.set_ylabel("C(T) / k_B")
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+
+
+def explain(catalog: Catalog, entry: CompositionEntry, sample: Sample, predictions: dict, out: str):
+    """Each prediction against the measured probability, log axes, one panel per prediction."""
+    measured, err = sample.probability, sample.stderr
+    fig, axes = _subplots(1, len(predictions), figsize=(3.6 * len(predictions), 3.6), squeeze=False)
+    low = max(1e-4, 0.5 * min(v[v > 0].min() for v in [measured, *predictions.values()] if np.any(v > 0)))
+    for ax, (name, pred) in zip(axes[0], predictions.items()):
+        for klass, style in CLASS_STYLE.items():
+            mask = np.array([c.contact_class == klass for c in entry.clusters]) & (measured > 0)
+            if mask.any():
+                ax.errorbar(pred[mask].clip(low), measured[mask], yerr=err[mask], linestyle="none", capsize=2,
+                            label=klass, ms=4, **style)
+        ax.plot([low, 1], [low, 1], color="0.6", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(f"{name} prediction")
+        ax.set_title(name, fontsize=9)
+    axes[0][0].set_ylabel(f"measured ({sample.name})")
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle(f"{entry.name}, {_title(catalog)}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)

@@ -215,7 +215,7 @@ class ConnectSettings(_Settings):
     descent_step: float = 0.01       # step off the TS along +/- its negative mode, sigma_LL
     check_step: float = 0.003        # the same with a smaller step: both must end alike
     descent_max_step: float = 0.02   # largest bubble step of the descents, sigma_LL
-    images: int = 12                 # images of a double-ended (nudged elastic band) search
+    images: int = 16                 # images of a double-ended (nudged elastic band) search
     pairs: int = 3                   # double-ended pairs tried per unconnected component
     seed: int = 0
 

@@ -163,8 +163,32 @@ class ConnectResult:
     searched: list = field(default_factory=list)   # certificates of the minima searched from, in order
 
 
+def _band_saddle(ca, cb, species, classifier, settings):
+    """A climbing-image band from minimum ca to cb (aligned), coarse then fine, and eigenvector
+    following from its highest image along the band's tangent: (x, U, max|grad|) or None."""
+    from landscape.distance import align
+    tables = classifier.potential.tables()
+    al = align(ca.positions, species, cb.positions, species)
+    ends = ca.positions.ravel(), al.aligned_b.ravel()
+    path = np.array([ends[0] + t * (ends[1] - ends[0]) for t in np.linspace(0, 1, settings.images)])
+    nudged_elastic_band(path, species, *tables, 1.0, 2000, 1e-3, 0.02)
+    top = nudged_elastic_band(path, species, *tables, 1.0, 3000, 1e-4, 0.002)
+    tangent = path[top + 1] - path[top - 1]
+    # trust radii in units of the well width: a short-ranged well (0.057 sigma for (30,50))
+    # needs steps much finer than the single-ended defaults; the fine pair first
+    width = classifier.potential.well_width()
+    for trust, trust_max in ((0.04 * width, 0.18 * width), (0.2 * width, 0.9 * width)):
+        x, u, g, _, status = follow_mode(path[top].copy(), tangent, species, *tables,
+                                         classifier.minimiser.gradient_tol, 3000, trust, trust_max)
+        if status == CONVERGED:
+            return x, u, g
+    return None
+
+
 def _double_ended(entry, classifier, settings, index, found, start_ordinal):
-    """NEB + eigenvector following between the components still apart; adds to found."""
+    """Band searches between each component still apart from cluster 1's and the nearest
+    minima (Delta R) of the other components, until one component is left or a round brings
+    nothing new; adds to found.  Returns (bands tried, new TS)."""
     from landscape.distance import align
     tried = hits = 0
     species = entry.clusters[0].species
@@ -173,28 +197,16 @@ def _double_ended(entry, classifier, settings, index, found, start_ordinal):
         if len(parts) < 2:
             break
         progress = False
-        main = parts[0]
         for part in parts[1:]:
+            others = set().union(*(q for q in parts if q is not part))
             pairs = sorted(((align(entry.clusters[a - 1].positions, species, entry.clusters[b - 1].positions,
-                                   species).distance, a, b) for a in part for b in main))[:settings.pairs]
+                                   species).distance, a, b) for a in part for b in others))[:settings.pairs]
             for _, a, b in pairs:
                 tried += 1
-                ca, cb = entry.clusters[a - 1], entry.clusters[b - 1]
-                al = align(ca.positions, species, cb.positions, species)
-                ends = ca.positions.ravel(), al.aligned_b.ravel()
-                path = np.array([ends[0] + t * (ends[1] - ends[0]) for t in np.linspace(0, 1, settings.images)])
-                # band moves and trust radii in units of the well width: a short-ranged well
-                # (0.057 sigma for (30,50)) needs steps finer than the single-ended defaults
-                width = classifier.potential.well_width()
-                top = nudged_elastic_band(path, species, *classifier.potential.tables(), 1.0, 1000, 1e-3,
-                                          0.05 * width)
-                tangent = path[top + 1] - path[top - 1]
-                x, u, g, _, status = follow_mode(path[top].copy(), tangent, species, *classifier.potential.tables(),
-                                                 classifier.minimiser.gradient_tol, settings.max_iterations,
-                                                 0.05 * width, 0.2 * width)
-                if status != CONVERGED:
+                saddle = _band_saddle(entry.clusters[a - 1], entry.clusters[b - 1], species, classifier, settings)
+                if saddle is None:
                     continue
-                ts = judge_and_connect(x, u, g, species, classifier, settings, "double-ended", start_ordinal + tried)
+                ts = judge_and_connect(*saddle, species, classifier, settings, "double-ended", start_ordinal + tried)
                 if ts is not None and index.add(ts)[1]:
                     found.append(ts)
                     hits += 1

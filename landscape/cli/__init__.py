@@ -34,6 +34,9 @@ COMMANDS = {
     "export": ("export", "write clusters as extxyz, json or csv"),
     "connect": ("connect", "find every transition state between the catalogued minima and store the network"),
     "paths": ("paths", "the lowest-barrier path between two clusters, through stored transition states"),
+    "thermo": ("thermo", "harmonic-superposition occupation probabilities and heat capacity against T"),
+    "kinetics": ("kinetics", "master equation on the transition-state network, cooled from T0 to 0"),
+    "explain": ("explain", "measured probabilities beside the equilibrium, basin-volume and kinetic predictions"),
 }
 
 

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import os
 
-KINDS = ["energy-probability", "counts", "gallery", "potential", "probabilities", "disconnectivity"]
+KINDS = ["energy-probability", "counts", "gallery", "potential", "probabilities", "disconnectivity", "thermo",
+         "explain"]
 
 
 def add_arguments(p):
@@ -11,7 +12,8 @@ def add_arguments(p):
     p.add_argument("--kind", required=True, choices=KINDS,
                    help="gallery (every cluster of a composition), potential (pair potentials), counts (per N), "
                         "energy-probability (a sample against U/N), probabilities (several samples by index), "
-                        "disconnectivity (the transition-state network; --sample colours it)")
+                        "disconnectivity (the transition-state network; --sample colours it), thermo (p_i(T), C(T)), "
+                        "explain (predictions against --sample)")
     p.add_argument("--composition", default=None, help="gallery, energy-probability, probabilities: e.g. 3S3L")
     p.add_argument("--sample", default=None,
                    help="energy-probability: the sample (default: the last by name); disconnectivity: colour by it")
@@ -54,6 +56,21 @@ def run(args) -> int:
         dg = plots.disconnectivity_graph(catalog, entry, out, entry.samples.get(args.sample))
         if dg.left_out:
             print(f"not joined to cluster 1 (left out): {' '.join(map(str, dg.left_out))}")
+        return _wrote(out)
+    if args.kind == "thermo":
+        from landscape.cli.thermo import temperatures
+        out = args.out or f"{stem}_{entry.name}_thermo.png"
+        plots.thermo(catalog, entry, temperatures("0.01:0.5:200"), out)
+        return _wrote(out)
+    if args.kind == "explain":
+        from landscape.explain import cooling_parameters, predictions
+        if args.sample not in entry.samples:
+            raise InputError("--kind explain needs --sample NAME of a cooling sample")
+        sample = entry.samples[args.sample]
+        pred = predictions(entry, catalog.potential, *cooling_parameters(sample, None, None),
+                           entry.samples.get("quench"))
+        out = args.out or f"{stem}_{entry.name}_explain.png"
+        plots.explain(catalog, entry, sample, pred, out)
         return _wrote(out)
     if args.kind == "energy-probability":
         if not entry.samples:
