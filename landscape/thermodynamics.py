@@ -199,3 +199,22 @@ def anneal(entry: CompositionEntry, potential, t0: float, rate: float, start: st
     for k, m in enumerate(minima):
         out[m.index - 1] += p[k]
     return out
+
+
+def parse_temperatures(text: str) -> np.ndarray:
+    """'FIRST:LAST:COUNT' -> COUNT evenly spaced temperatures (0 < FIRST <= LAST <= 100)."""
+    from landscape.errors import InputError
+    try:
+        first, last, count = text.split(":")
+        first, last, count = float(first), float(last), int(count)
+    except ValueError:
+        raise InputError(f"--temperatures must be FIRST:LAST:COUNT, e.g. 0.01:0.5:50, got {text!r}") from None
+    if not (np.isfinite(first) and np.isfinite(last) and 0 < first <= last <= 100 and 1 <= count <= 10000):
+        raise InputError(f"--temperatures needs 0 < FIRST <= LAST <= 100 and 1..10000 values, got {text!r}")
+    return np.linspace(first, last, count)
+
+
+def leaders(p_row: np.ndarray, k: int = 2) -> list[tuple[int, float]]:
+    """The k most probable clusters of one row of occupation(): [(index, p), ...]."""
+    order = np.argsort(-p_row)[:k]
+    return [(int(i + 1), float(p_row[i])) for i in order]

@@ -58,9 +58,9 @@ def run(args) -> int:
             print(f"not joined to cluster 1 (left out): {' '.join(map(str, dg.left_out))}")
         return _wrote(out)
     if args.kind == "thermo":
-        from landscape.cli.thermo import temperatures
+        from landscape.thermodynamics import parse_temperatures
         out = args.out or f"{stem}_{entry.name}_thermo.png"
-        plots.thermo(catalog, entry, temperatures("0.01:0.5:200"), out)
+        plots.thermo(catalog, entry, parse_temperatures("0.01:0.5:200"), out)
         return _wrote(out)
     if args.kind == "explain":
         from landscape.explain import cooling_parameters, predictions
