@@ -27,3 +27,7 @@ for name in lj12-6_jkr lj30-50_jkr; do
         --out $out/explain_3S3L_${name}.png
 done
 clusters plot catalogs/lj12-6_jkr.h5 --kind thermo --composition 3S3L --out $out/thermo_3S3L_lj12-6_jkr.png
+# the HTML catalogue and its screenshot (needs Debian's chromium)
+clusters html catalogs/lj12-6_jkr.h5 --out build/site
+chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=1200,900 \
+    --screenshot=$out/site_3S3L_lj12-6_jkr.png "file://$PWD/build/site/3S3L.html" 2>/dev/null

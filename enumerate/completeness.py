@@ -46,6 +46,7 @@ def check_composition(catalog: Catalog, entry: CompositionEntry, hopping: Hoppin
         "catalogued_clusters": catalogued_before,
         "catalogued_minima": report.catalogued,
         "visited_catalogued_clusters": len(known_clusters),
+        "unvisited_clusters": " ".join(str(c.index) for c in entry.clusters if c.index not in known_clusters),
         "visited_catalogued_minima": len(report.visited_known),
         "visited_distinct_minima": len(report.first_seen),
         "last_new_step": report.last_new_step,

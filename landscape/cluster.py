@@ -204,6 +204,12 @@ class Catalog:
     def at(self, n: int) -> list[CompositionEntry]:
         return sorted((e for e in self.entries.values() if e.n == n), key=lambda e: -e.n_s)
 
+    def _repr_html_(self) -> str:
+        """Jupyter: the counts table (each composition's gallery: entry_html(catalog, entry))."""
+        from landscape.site import index_page
+        body = index_page(self)
+        return body[body.index("<h1>"):body.index("</body>")].replace('href="', 'data-href="')
+
 
 def index_minima(minima: list[Cluster]) -> tuple[list[Cluster], list[Cluster]]:
     """Group minima by certificate and number them: clusters by ascending U/N

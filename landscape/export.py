@@ -1,9 +1,14 @@
 """Exports: extended XYZ (readable by ASE), JSON and CSV.
 
 extxyz: one frame per cluster; symbols are the dummy element X (ASE reads it),
-the species S/L is the per-bubble property 'bubble', the diameter 'diameter';
-the comment line carries composition, index, energy, energy_per_bubble,
-n_contacts, class and certificate.  z = 0 for every bubble.
+the species S/L is the per-bubble property 'bubble', 'diameter' is sigma_i (the
+potential's length) and 'radius' = 2^(1/6) sigma_i / 2, half the pair distance of
+the potential's minimum, so that disks drawn with it touch exactly where bubbles
+are in contact at r_m (r_m,ij = radius_i + radius_j for every pair).  The comment
+line carries composition, index, energy, energy_per_bubble, n_contacts, class and
+certificate; the certificate is written 'nauty:<hex>' because readers such as
+ase.io.read turn a value that looks numeric (400000000000000080, 7e47) into a
+number even when quoted.  z = 0 for every bubble.
 """
 from __future__ import annotations
 
@@ -15,6 +20,12 @@ import tempfile
 from landscape.potential import SPECIES_NAMES
 
 FORMATS = ("extxyz", "json", "csv")
+CERTIFICATE_PREFIX = "nauty:"
+
+
+def contact_radius(diameter: float) -> float:
+    """2^(1/6) sigma / 2: disks of these radii touch at the potential's minimum r_m."""
+    return 2.0 ** (1.0 / 6.0) * diameter / 2.0
 
 
 def _records(catalog, entries):
@@ -62,12 +73,13 @@ def export(catalog, entries, fmt: str, path: str) -> int:
     def extxyz(f):
         for e, c in rows:
             f.write(f"{c.n}\n")
-            f.write('Properties=species:S:1:pos:R:3:bubble:S:1:diameter:R:1 pbc="F F F" '
+            f.write('Properties=species:S:1:pos:R:3:bubble:S:1:diameter:R:1:radius:R:1 pbc="F F F" '
                     f"composition={e.name} index={c.index} energy={float(c.energy)!r} "
                     f"energy_per_bubble={float(c.energy_per_bubble)!r} n_contacts={c.n_contacts} "
-                    f"class={c.contact_class} certificate={c.certificate}\n")
+                    f"class={c.contact_class} certificate={CERTIFICATE_PREFIX}{c.certificate}\n")
             for (x, y), s in zip(c.positions, c.species):
-                f.write(f"X {float(x)!r} {float(y)!r} 0.0 {SPECIES_NAMES[s]} {float(d[s])!r}\n")
+                f.write(f"X {float(x)!r} {float(y)!r} 0.0 {SPECIES_NAMES[s]} {float(d[s])!r} "
+                        f"{float(contact_radius(d[s]))!r}\n")
 
     def as_json(f):
         json.dump([dict(cluster_record(e, c), energy=c.energy) for e, c in rows], f, indent=1)

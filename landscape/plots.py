@@ -41,10 +41,20 @@ def energy_probability(catalog: Catalog, entry: CompositionEntry, sample: Sample
         mask = seen & np.array([c.contact_class == klass for c in entry.clusters])
         if mask.any():
             ax.errorbar(e[mask], p[mask], yerr=err[mask], linestyle="none", capsize=2, label=klass, **style)
-    for c, x, y in zip(entry.clusters, e, p):
+    # labels alternate above/below and left/right by rank in U/N, so neighbours do not overlap
+    for rank, (c, x, y) in enumerate(sorted(zip(entry.clusters, e, p), key=lambda t: t[1])):
         if y > 0:
-            ax.annotate(str(c.index), (x, y), textcoords="offset points", xytext=(3, 3), fontsize=7)
+            ax.annotate(str(c.index), (x, y), textcoords="offset points", fontsize=7,
+                        xytext=(3 if rank % 2 == 0 else -9, 4 if rank % 4 < 2 else -10))
     ax.set_yscale("log")
+    if (~seen).any():
+        # never seen: an upper limit (one count would have given 1/n) drawn at the bottom axis
+        limit = 1.0 / max(sample.classified, 1)
+        ax.plot(e[~seen], np.full(int((~seen).sum()), limit), "v", color="0.4", ms=5,
+                label=f"never seen (p < {limit:.1g})")
+        for c, x in zip(np.array(entry.clusters, dtype=object)[~seen], e[~seen]):
+            ax.annotate(str(c.index), (x, limit), textcoords="offset points", xytext=(2, -10), fontsize=6,
+                        color="0.4")
     ax.set_xlabel("U/N  (eps_LL)")
     ax.set_ylabel("probability")
     ax.set_title(f"{entry.name}, {_title(catalog)}\nsample '{sample.name}' ({sample.protocol}, "
@@ -118,7 +128,8 @@ def gallery(catalog: Catalog, entry: CompositionEntry, out: str, columns: int = 
         draw_cluster(ax, c, catalog.potential, title=f"{c.index}: U/N={c.energy_per_bubble:.4f}{tag}")
     fig.suptitle(f"{entry.name}, {_title(catalog)}: {K} MS clusters (H hyperstatic; dashed red: gaps "
                  f"within 45% of the contact distance)", fontsize=9)
-    fig.tight_layout()
+    # keep 0.4 inch for the title whatever the height, so it never runs into the first row
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.4 / (1.7 * rows)))
     fig.savefig(out, dpi=130)
 
 

@@ -32,6 +32,8 @@ COMMANDS = {
     "compare": ("compare", "match clusters across two catalogues, or rank them against a measured one"),
     "gap": ("gap", "peripheral gap of the (12,6)-hyperstatic cluster against well width"),
     "export": ("export", "write clusters as extxyz, json or csv"),
+    "identify": ("identify", "which catalogued cluster is a measured or simulated configuration"),
+    "html": ("html", "write the catalogue as a browsable static HTML site"),
     "connect": ("connect", "find every transition state between the catalogued minima and store the network"),
     "paths": ("paths", "the lowest-barrier path between two clusters, through stored transition states"),
     "thermo": ("thermo", "harmonic-superposition occupation probabilities and heat capacity against T"),
@@ -106,6 +108,13 @@ def main(argv: list[str] | None = None) -> int:
         where = f": {exc.filename}" if exc.filename else ""
         print(f"clusters: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
+    except Exception as exc:
+        # a bug, not bad input: one line, and the full traceback with CLUSTERS_DEBUG=1
+        if os.environ.get("CLUSTERS_DEBUG"):
+            raise
+        print(f"clusters: internal error (please report; CLUSTERS_DEBUG=1 shows where): "
+              f"{type(exc).__name__}: {exc}", file=sys.stderr)
+        return 1
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

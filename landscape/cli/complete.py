@@ -27,6 +27,9 @@ def run(args) -> int:
     rows = completeness_rows(entries, checks)
     print(format_table(COMPLETE_HEADERS, rows))
     found = sum(r[4] + r[5] for r in rows)
+    for e, c in zip(entries, checks):
+        if c.record["unvisited_clusters"]:
+            print(f"{e.name}: catalogued clusters not visited: {c.record['unvisited_clusters']}")
     print(f"\n{'no minimum outside the catalogue was found' if not found else f'{found} new minima added (found_by = basin_hopping)'}; "
           f"steps per composition = {hopping.chains} chains x {hopping.steps}; "
           "last_new_step = the step (within a chain) at which the last distinct minimum was first reached")
