@@ -105,6 +105,11 @@ def dimer(n_s: int, n_l: int, potential: Potential, settings: GrowthSettings) ->
     return merger.entry(n_s, n_l, stats)
 
 
+def planned(nmax: int, requested: list[tuple[int, int]] | None) -> list[tuple[int, int]]:
+    """Every composition a build of nmax (and the requested compositions) grows."""
+    return [k for n, keys in sorted(needed_compositions(nmax, requested).items()) for k in keys]
+
+
 def needed_compositions(nmax: int, requested: list[tuple[int, int]] | None) -> dict[int, list[tuple[int, int]]]:
     """Compositions to build at each size: the requested ones and all their ancestors."""
     if requested is None:
@@ -123,12 +128,14 @@ def needed_compositions(nmax: int, requested: list[tuple[int, int]] | None) -> d
 
 def grow(potential: Potential, nmax: int = 7, compositions: list[tuple[int, int]] | None = None,
          settings: GrowthSettings | None = None, workers: int | None = None,
-         reuse: Catalog | None = None, progress: bool = False) -> Catalog:
+         reuse: Catalog | None = None, progress: bool = False, checkpoint=None) -> Catalog:
     """Build the catalogue of every MS cluster up to size nmax.
 
     reuse: an earlier catalogue with the same potential and settings; its
     compositions are taken as they are instead of being grown again, and the
     result holds every composition of it (those outside the plan too).
+    checkpoint(catalog): called after each newly grown composition with the catalogue
+    so far (a build writes it to its file, so a killed build resumes from there).
     """
     settings = settings or GrowthSettings()
     if reuse is not None and (reuse.potential != potential or reuse.settings != settings):
@@ -150,6 +157,8 @@ def grow(potential: Potential, nmax: int = 7, compositions: list[tuple[int, int]
                         catalog.entries[(n_s, n_l)] = dimer(n_s, n_l, potential, settings)
                     else:
                         catalog.entries[(n_s, n_l)] = _grow_composition(catalog, n_s, n_l, potential, settings, pool)
+                    if checkpoint is not None and (n_s, n_l) not in reused:
+                        checkpoint(catalog)
                     if bar is not None:
                         bar.set_postfix_str(f"N={n} {n_s}S{n_l}L: {len(catalog.entries[(n_s, n_l)].clusters)}")
                         bar.update()

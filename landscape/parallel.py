@@ -6,7 +6,10 @@ them sees the same sequence for any number of workers.  Randomness lives in
 the tasks (each carries its own seed), never in the worker, so results never
 depend on the worker count or on the scheduler.
 
-Local processes are forked (the parent's compiled numba kernels come along).
+Local processes are forked (the parent's compiled numba kernels come along).  With a Dask
+scheduler (`use_scheduler`, the commands' --scheduler, or DASK_SCHEDULER_ADDRESS) the same
+tasks go to an existing dask.distributed cluster instead, and come back in the same order:
+the results are identical.
 Workers never outlive their parent: on Linux each asks the kernel for SIGKILL
 when its parent dies (PR_SET_PDEATHSIG), and each ignores SIGINT so that a
 Ctrl-C is handled once, by the parent, which then stops the workers.
@@ -22,6 +25,21 @@ from concurrent.futures import ProcessPoolExecutor
 from typing import Callable, Iterable, Iterator, Sequence
 
 _PR_SET_PDEATHSIG = 1
+_scheduler: str | None = None
+
+
+def use_scheduler(address: str | None) -> None:
+    """Send every later Pool.map to the Dask scheduler at address (tcp://HOST:PORT); None: local."""
+    global _scheduler
+    if address is not None and not (address.startswith(("tcp://", "tls://", "inproc://")) and ":" in address[6:]):
+        from landscape.errors import InputError
+        raise InputError(f"--scheduler must look like tcp://HOST:PORT, got {address!r}")
+    _scheduler = address
+
+
+def scheduler_address() -> str | None:
+    """The scheduler in use: use_scheduler's, else $DASK_SCHEDULER_ADDRESS, else None (local)."""
+    return _scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
 
 
 def _worker_init(parent_pid: int) -> None:
@@ -39,6 +57,10 @@ def _worker_init(parent_pid: int) -> None:
         os._exit(1)
 
 
+def _run_chunk(fn: Callable, chunk: list) -> list:
+    return [fn(t) for t in chunk]
+
+
 def default_workers() -> int:
     """All cores of this machine."""
     return os.cpu_count() or 1
@@ -54,6 +76,9 @@ class Pool:
     def __init__(self, workers: int | None = None):
         self.workers = max(1, workers or default_workers())
         self._executor: ProcessPoolExecutor | None = None
+        self.scheduler = scheduler_address()
+        self._client = None
+        self._futures: list = []
 
     def __enter__(self) -> "Pool":
         return self
@@ -72,14 +97,42 @@ class Pool:
         """fn(task) for every task, in task order.  chunksize: tasks sent to a worker at a
         time (default len(tasks) // 32, at least 1)."""
         tasks = list(tasks)
+        if self.scheduler is not None and tasks:
+            return self._dask_map(fn, tasks)
         if self.workers <= 1 or len(tasks) <= 1:
             return map(fn, tasks)
         if chunksize is None:
             chunksize = max(1, len(tasks) // 32)
         return self._pool().map(fn, tasks, chunksize=chunksize)
 
+    def _dask_map(self, fn: Callable, tasks: list) -> Iterator:
+        if self._client is None:
+            try:
+                from distributed import Client
+            except ImportError:
+                from landscape.errors import InputError
+                raise InputError("a Dask scheduler was given but dask.distributed is not installed "
+                                 "(pip install 'bubble-clusters[dask]')") from None
+            try:
+                self._client = Client(self.scheduler, timeout=30, set_as_default=False)
+            except OSError as exc:
+                from landscape.errors import InputError
+                raise InputError(f"cannot reach the Dask scheduler at {self.scheduler}: {exc}") from None
+        # a few chunks per worker thread: one message per task would cost more than the task
+        threads = max(1, sum(self._client.nthreads().values()))
+        size = max(1, len(tasks) // (4 * threads))
+        chunks = [tasks[k:k + size] for k in range(0, len(tasks), size)]
+        futures = self._client.map(_run_chunk, [fn] * len(chunks), chunks, pure=False)
+        self._futures = futures
+        return (result for f in futures for result in f.result())
+
     def close(self, cancel: bool = False) -> None:
         """Shut the workers down; with cancel (an error or Ctrl-C in the parent) kill them now."""
+        if self._client is not None:
+            if cancel and self._futures:
+                self._client.cancel(self._futures)
+            self._client.close()
+            self._client = None
         executor, self._executor = self._executor, None
         if executor is None:
             return

@@ -94,10 +94,10 @@ def main(argv: list[str] | None = None) -> int:
         print(f"clusters: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("clusters: interrupted; no catalogue was changed", file=sys.stderr)
+        print("clusters: interrupted; every catalogue holds only completed writes (a build keeps its checkpoints)", file=sys.stderr)
         return 130
     except Terminated:
-        print("clusters: terminated; no catalogue was changed", file=sys.stderr)
+        print("clusters: terminated; every catalogue holds only completed writes (a build keeps its checkpoints)", file=sys.stderr)
         return 143
     except BrokenPipeError:
         # the reader went away (| head): stop quietly, and keep Python from complaining at exit

@@ -45,12 +45,20 @@ def progress_bar(args, total: int, unit: str, desc: str):
         bar.close()
 
 
-def add_workers(p):
+def add_workers(p, scheduler: bool = False):
     p.add_argument("--workers", type=int, default=None,
                    help="worker processes (default: all cores); never changes the result")
+    if scheduler:
+        p.add_argument("--scheduler", default=None,
+                       help="tcp://HOST:PORT of a Dask scheduler to run the tasks on (default: "
+                            "$DASK_SCHEDULER_ADDRESS, else local processes); never changes the result")
 
 
 def workers(args) -> int:
+    """The --workers count; also points the parallel seam at --scheduler when given."""
+    from landscape.parallel import use_scheduler
+    if getattr(args, "scheduler", None):
+        use_scheduler(args.scheduler)
     w = getattr(args, "workers", None)
     if w is not None and w < 1:
         raise InputError(f"--workers must be at least 1, got {w}")

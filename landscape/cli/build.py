@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import sys
 import time
 
 from landscape.cli._common import (COMPLETE_HEADERS, add_hopping_options, add_quiet, add_workers, completeness_rows,
@@ -18,7 +19,7 @@ def add_arguments(p):
                    help=f"largest cluster size, 2..{NMAX_LIMIT} (default 7, or the largest of --compositions)")
     p.add_argument("--compositions", default=None,
                    help="'all' (default) or a comma list such as 3S3L,2S4L (their ancestors are built too)")
-    add_workers(p)
+    add_workers(p, scheduler=True)
     p.add_argument("--out", default=None, help="catalogue path (default catalogs/<potential name>.h5)")
     add_quiet(p)
     p.add_argument("--fresh", action="store_true",
@@ -27,9 +28,28 @@ def add_arguments(p):
     add_hopping_options(p)
 
 
+class Checkpoints:
+    """Write the catalogue so far at most every SECONDS of growth, so that a
+    killed build loses at most that much work besides the composition in progress."""
+
+    SECONDS = 10.0
+
+    def __init__(self, out: str, fresh: bool):
+        self.out, self.fresh, self.last, self.writes = out, fresh, time.perf_counter(), 0
+
+    def __call__(self, catalog):
+        from landscape.updates import merge_build, update_catalog
+        if time.perf_counter() - self.last < self.SECONDS:
+            return
+        update_catalog(self.out, merge_build(self.out, catalog, fresh=self.fresh), computed=catalog)
+        self.fresh = False           # the file now holds this build's compositions
+        self.last = time.perf_counter()
+        self.writes += 1
+
+
 def run(args) -> int:
     from enumerate.completeness import run_completeness
-    from enumerate.grow import grow
+    from enumerate.grow import grow, planned
     from landscape.addresses import parse_compositions
     from landscape.catalog import default_path, read_catalog
     from landscape.errors import InputError
@@ -60,8 +80,14 @@ def run(args) -> int:
                 raise InputError(f"{out} holds a catalogue with other parameters ({existing.potential}); "
                                  "choose another --out or remove it")
             reuse = existing
+    plan = planned(nmax, compositions)
+    if reuse is not None and 0 < sum(k in reuse.entries for k in plan) < len(plan):
+        print(f"resuming: {out} already holds {sum(k in reuse.entries for k in plan)} of the {len(plan)} "
+              "compositions planned; growing the rest", file=sys.stderr)
     start = time.perf_counter()
-    catalog = grow(potential, nmax, compositions, settings, n_workers, reuse=reuse, progress=progress_wanted(args))
+    checkpoints = Checkpoints(out, args.fresh)
+    catalog = grow(potential, nmax, compositions, settings, n_workers, reuse=reuse, progress=progress_wanted(args),
+                   checkpoint=checkpoints)
     checks = None
     merges = [merge_build(out, catalog, fresh=args.fresh)]
     if hopping is not None:
@@ -69,7 +95,11 @@ def run(args) -> int:
         checks = run_completeness(catalog, todo, hopping, n_workers, progress=progress_wanted(args))
         if reuse is not None:
             merges.append(merge_completeness(out, [c for c in checks if c.key in reuse.entries]))
+    if checkpoints.writes:
+        merges[0] = merge_build(out, catalog)    # the checkpoints already replaced a --fresh file
     written = update_catalog(out, chain(*merges), computed=catalog)
+    if written is None and checkpoints.writes:
+        written = read_catalog(out)              # the last checkpoint wrote everything
     elapsed = time.perf_counter() - start
     print(counts_table(written or catalog))
     if checks is not None:

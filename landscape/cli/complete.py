@@ -9,7 +9,7 @@ def add_arguments(p):
     p.add_argument("catalog", help="catalogue file (.h5); rewritten with what the check adds and records")
     add_selection(p)
     add_hopping_options(p)
-    add_workers(p)
+    add_workers(p, scheduler=True)
     add_quiet(p)
 
 

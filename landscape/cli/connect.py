@@ -21,7 +21,7 @@ def add_arguments(p):
     p.add_argument("--perturbation-size", type=float, default=d.perturbation_size,
                    help=f"std of the perturbation, sigma_LL (default {d.perturbation_size})")
     add_seed(p, d.seed)
-    add_workers(p)
+    add_workers(p, scheduler=True)
     add_quiet(p)
 
 

@@ -35,7 +35,7 @@ def add_arguments(p):
     p.add_argument("--min-classified", type=float, default=None,
                    help="refuse to store a sample with fewer classified runs than this fraction (default 0.01)")
     p.add_argument("--keep-failed", action="store_true", help="store the sample even below --min-classified")
-    add_workers(p)
+    add_workers(p, scheduler=True)
     add_quiet(p)
 
 

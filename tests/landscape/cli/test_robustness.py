@@ -188,11 +188,14 @@ def test_killed_build_leaves_no_worker_no_debris_and_the_old_file(small, tmp_pat
     while time.time() < deadline and any(_alive(w) for w in workers):
         time.sleep(0.05)
     assert not any(_alive(w) for w in workers), "a worker outlived its parent"
+    # within the first 10 s of growth no checkpoint is due: the old file is untouched
     assert open(path, "rb").read() == path_bytes
     assert sorted(os.listdir(tmp_path)) == ["k.h5"] or all(n.startswith(".k.h5.lock") or n == "k.h5"
                                                            for n in os.listdir(tmp_path))
     if how == signal.SIGTERM:
-        assert p.returncode == 143 and err.strip().splitlines() == ["clusters: terminated; no catalogue was changed"]
+        lines = [line for line in err.strip().splitlines() if not line.startswith("resuming:")]
+        assert p.returncode == 143 and lines == [
+            "clusters: terminated; every catalogue holds only completed writes (a build keeps its checkpoints)"]
     if how == signal.SIGINT:
         assert p.returncode == 130 and "Traceback" not in err and "Exception ignored" not in err
 
