@@ -67,6 +67,10 @@ class Classifier:
         self.settings = settings
         self.minimiser = settings.minimiser
         self.gradient_tol = settings.gradient_tol
+        # certificate of each contact matrix met so far: a sample meets the same few hundred
+        # labelled graphs (clusters x species-preserving relabellings) over and over, and pynauty
+        # is the costliest step of a classification; exact, since the label is a function of it
+        self._labels: dict[bytes, str] = {}
 
     @classmethod
     def for_entry(cls, entry: CompositionEntry, potential: Potential, settings: GrowthSettings) -> "Classifier":
@@ -88,7 +92,12 @@ class Classifier:
             return Outcome(FRAGMENTED, energy=u, verdict="disconnected")
         if not gmax < self.gradient_tol:
             return Outcome(UNSTABLE, energy=u, verdict="not_converged")
-        label = certificate(adjacency, species)
+        key = adjacency.tobytes() + species.tobytes()
+        label = self._labels.get(key)
+        if label is None:
+            label = certificate(adjacency, species)
+            if len(self._labels) < 200_000:
+                self._labels[key] = label
         if self.index.has_label(label):
             k = self.index.find(label, u, x.reshape(N, 2), species)
             if k >= 0:

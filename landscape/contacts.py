@@ -6,7 +6,6 @@ attractive tail (beyond it a pair adds no stiffness).  N_c^iso = 2N - 3.
 from __future__ import annotations
 
 import numpy as np
-from scipy.sparse.csgraph import connected_components
 
 from landscape.potential import Potential
 
@@ -36,8 +35,15 @@ def contact_pairs(adjacency: np.ndarray) -> np.ndarray:
 
 
 def is_connected(adjacency: np.ndarray) -> bool:
-    n_parts, _ = connected_components(adjacency, directed=False)
-    return n_parts == 1
+    """One connected piece?  Breadth-first over the boolean adjacency (N <= 10: a few steps)."""
+    seen = np.zeros(adjacency.shape[0], dtype=bool)
+    seen[0] = True
+    frontier = seen.copy()
+    while frontier.any():
+        reached = adjacency[frontier].any(axis=0) & ~seen
+        seen |= reached
+        frontier = reached
+    return bool(seen.all())
 
 
 def contact_class(n_contacts: int, n_bubbles: int) -> str:

@@ -11,6 +11,7 @@ under m <-> n, so (30, 50) has repulsive exponent 50.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, asdict
 
@@ -70,31 +71,31 @@ class Potential:
             raise InputError(f"cutoff must exceed the minimum 2^(1/6) sigma_ij (or be 'none'), got {self.cutoff!r}")
 
     # --- species tables, shape (2, 2), indexed [species_i, species_j] ---
-    @property
+    @functools.cached_property
     def diameters(self) -> np.ndarray:
         """sigma of S and L, shape (2,)."""
         return np.array([1.0 / self.ratio, 1.0])
 
-    @property
+    @functools.cached_property
     def sigma(self) -> np.ndarray:
         d = self.diameters
         return 0.5 * (d[:, None] + d[None, :])
 
-    @property
+    @functools.cached_property
     def eps(self) -> np.ndarray:
         d = self.diameters
         return np.array([[mixing_energy(self.mixing, d[a], d[b]) for b in range(2)] for a in range(2)])
 
-    @property
+    @functools.cached_property
     def r_min(self) -> np.ndarray:
         """Position of the minimum, 2^(1/6) sigma_ij."""
         return 2.0 ** (1.0 / 6.0) * self.sigma
 
-    @property
+    @functools.cached_property
     def r_cut(self) -> np.ndarray:
         return self.cutoff * self.sigma
 
-    @property
+    @functools.cached_property
     def r_inflection(self) -> np.ndarray:
         """Inflection point of the attractive tail: the contact distance."""
         m, n = self.m, self.n
@@ -123,7 +124,12 @@ class Potential:
         return np.where(r < self.r_cut[a, b], v, 0.0)
 
     def tables(self):
-        """Arrays the numba kernels take: sigma, eps, r_cut (each (2, 2)) and m, n."""
+        """Arrays the numba kernels take: sigma, eps, r_cut (each (2, 2)) and m, n.
+        Computed once per Potential (the species tables are cached: read them, do not write)."""
+        return self._tables
+
+    @functools.cached_property
+    def _tables(self):
         rc = self.r_cut if math.isfinite(self.cutoff) else np.full((2, 2), np.inf)
         return (np.ascontiguousarray(self.sigma), np.ascontiguousarray(self.eps),
                 np.ascontiguousarray(rc), float(self.m), float(self.n))
