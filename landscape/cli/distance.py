@@ -10,12 +10,22 @@ def add_arguments(p):
 
 
 def run(args) -> int:
+    import sys
+
     from landscape.addresses import resolve_cluster
+    from landscape.catalog import read_catalog
     from landscape.distance import align
+    from landscape.identify import units_hint
 
     pa, sa, la = resolve_cluster(args.a, args.scale)
     pb, sb, lb = resolve_cluster(args.b, args.scale)
     al = align(pa, sa, pb, sb)
+    for text, (p, s) in ((args.a, (pa, sa)), (args.b, (pb, sb))):
+        other = args.b if text == args.a else args.a
+        if ".h5:" in other and ".h5:" not in text:   # a file beside a catalogue cluster: check its units
+            hint = units_hint(p, s, read_catalog(other.split(":")[0]).potential)
+            if hint:
+                print(f"hint ({text}): {hint}", file=sys.stderr)
     print(f"Delta R = {al.distance:.6f} sigma_LL  ({la} vs {lb}; {'with' if al.reflected else 'without'} reflection)"
           + ("" if al.exact else "; approximate: too many permutations for the exact search, "
              "assignment search used (an upper bound)"))

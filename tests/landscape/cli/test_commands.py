@@ -208,3 +208,11 @@ def test_measured_cluster_csv_distance_and_closest_to(capsys, tmp_path):
     code, out, _ = run(capsys, "compare", SHIPPED_12_6, "--closest-to", str(measured), "--scale", "0.4")
     first = [line.split() for line in out.splitlines() if line.strip().startswith("1 ")][0]
     assert code == 0 and first[1] == "7"
+
+
+def test_pixel_coordinates_get_a_units_hint(capsys):
+    pixels = os.path.join(ROOT, "docs", "px_example.csv")
+    code, out, err = run(capsys, "distance", f"{SHIPPED_12_6}:3S3L:19", pixels)
+    assert code == 0 and "--scale" in err and "not in sigma_LL units" in err
+    code, out, err = run(capsys, "identify", SHIPPED_12_6, pixels, "--scale", "0.00474")
+    assert code == 0 and "cluster 19" in out and "hint" not in out
