@@ -188,3 +188,20 @@ def insertion_runs(seeds, orders, sigma, eps, r_cut, m, n, diameters, side, t0, 
                     out[k, 2 * j + 1] = x[2 * i + 1]
                     j += 1
     return out, ok
+
+
+@njit(cache=True)
+def equilibrium_snapshots(seed, x0, species, sigma, eps, r_cut, m, n, diameters, side, T, burn_in, interval,
+                          count, dt, gamma):
+    """Constant-temperature BAOAB in the closed cell (side > 0) from x0 (2N,): `burn_in` steps,
+    then `count` snapshots `interval` steps apart.  Returns snapshots (count, 2N)."""
+    seed_numba(seed)
+    D = x0.shape[0]
+    x = x0.copy()
+    v = np.sqrt(T) * np.random.standard_normal(D)
+    langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, T, 0.0, burn_in, dt, gamma)
+    out = np.empty((count, D))
+    for k in range(count):
+        langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, T, 0.0, interval, dt, gamma)
+        out[k] = x
+    return out

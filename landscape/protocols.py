@@ -29,7 +29,7 @@ from landscape.errors import InputError
 from landscape.parallel import map_tasks
 from landscape.potential import Potential
 from landscape.sampling import Tally, box_side
-from landscape.settings import CoolingSettings, GrowthSettings, InsertionSettings, check_seed
+from landscape.settings import CoolingSettings, EquilibriumSettings, GrowthSettings, InsertionSettings, check_seed
 
 BLOCK = 250
 
@@ -185,3 +185,52 @@ def rerun_sample(sample: Sample, entry: CompositionEntry, potential: Potential, 
         raise InputError(f"sample {sample.name!r} has an unknown protocol {sample.protocol!r}")
     return sample_protocol(entry, potential, settings, kind.from_dict(p), sample.runs, sample.seed, sample.name,
                            workers)
+
+
+@dataclass(frozen=True)
+class EquilibriumChain:
+    """One constant-temperature trajectory and the quenches along it."""
+
+    classifier: Classifier
+    species: np.ndarray        # (N,)
+    seed: int
+    start: np.ndarray          # (2N,) the global minimum at the cell's centre
+    side: float
+    count: int                 # quenches along this chain
+    settings: EquilibriumSettings
+
+
+def equilibrium_chain(task: EquilibriumChain) -> Tally:
+    from landscape.dynamics import equilibrium_snapshots
+    s, classifier = task.settings, task.classifier
+    potential = classifier.potential
+    snaps = equilibrium_snapshots(task.seed, task.start, task.species, *potential.tables(), potential.diameters,
+                                  task.side, s.temperature, s.burn_in, s.interval, task.count, s.dt, s.gamma)
+    tally = Tally(classifier.n_clusters)
+    xs, us, gs = classifier.quench(snaps, task.species)
+    tally.add_quenched(classifier, xs, us, gs, task.species)
+    return tally
+
+
+def sample_equilibrium(entry: CompositionEntry, potential: Potential, settings: GrowthSettings,
+                       eq: EquilibriumSettings, runs: int, seed: int, name: str, workers: int = 1) -> Sample:
+    """`runs` quenches in all, spread over eq.chains constant-temperature chains (chain c uses
+    SeedSequence(seed).generate_state(chains)[c]); occupation frequencies of the basins visited."""
+    check_seed(seed)
+    check_time_step(potential, eq.dt)
+    species = species_array(entry.n_s, entry.n_l)
+    side = box_side(species, potential, eq.packing)
+    start = (entry.clusters[0].positions - entry.clusters[0].positions.mean(axis=0) + side / 2).ravel()
+    classifier = Classifier.for_entry(entry, potential, settings)
+    per = [runs // eq.chains + (1 if c < runs % eq.chains else 0) for c in range(eq.chains)]
+    seeds = run_seeds(seed, eq.chains)
+    # the canonical geometry's species order is the composition's (S first), as species_array
+    tasks = [EquilibriumChain(classifier, entry.clusters[0].species, int(seeds[c]), start, side, per[c], eq)
+             for c in range(eq.chains) if per[c] > 0]
+    total = Tally(len(entry.clusters))
+    for tally in map_tasks(equilibrium_chain, tasks, workers):
+        total.merge(tally)
+    recorded = dict(eq.as_dict(), cell_side=side, thermostat="BAOAB Langevin, constant T",
+                    wall="harmonic, k_wall = 100", start="cluster 1 at the cell's centre",
+                    chain_seeds="SeedSequence(seed).generate_state(chains)")
+    return total.sample(name, "equilibrium", recorded, seed, runs, entry.n)

@@ -232,3 +232,27 @@ class ConnectSettings(_Settings):
         _number("connect", "images", self.images, 3, 200, integer=True)
         _number("connect", "pairs", self.pairs, 0, 100, integer=True)
         check_seed(self.seed)
+
+
+@dataclass(frozen=True)
+class EquilibriumSettings(_Settings):
+    """The equilibrium check: constant-temperature BAOAB Langevin chains in the closed cell (harmonic
+    walls, so the cluster cannot evaporate), each started from the global minimum at the cell's
+    centre, burnt in, then quenched every `interval` steps to classify the basin visited."""
+
+    temperature: float = 0.1         # k_B T, eps_LL
+    chains: int = 4                  # independent trajectories
+    interval: int = 200              # MD steps between quenches
+    burn_in: int = 2000              # MD steps before the first quench
+    dt: float = 0.005
+    gamma: float = 1.0
+    packing: float = 0.3             # area fraction of the closed cell
+
+    def __post_init__(self):
+        _number("equilibrium", "temperature", self.temperature, 0.0, 2.0, low_open=True)
+        _number("equilibrium", "chains", self.chains, 1, 4096, integer=True)
+        _number("equilibrium", "interval", self.interval, 1, 10**6, integer=True)
+        _number("equilibrium", "burn_in", self.burn_in, 0, 10**8, integer=True)
+        _number("equilibrium", "dt", self.dt, 0.0, 0.05, low_open=True)
+        _number("equilibrium", "gamma", self.gamma, 0.0, 100.0)
+        _number("equilibrium", "packing", self.packing, *PACKING_RANGE, low_open=True)

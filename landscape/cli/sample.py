@@ -4,16 +4,17 @@ from __future__ import annotations
 import time
 
 from landscape.cli._common import add_quiet, add_seed, add_workers, format_table, progress_bar, seed, workers
-from landscape.settings import CoolingSettings, InsertionSettings, QuenchSettings
+from landscape.settings import CoolingSettings, EquilibriumSettings, InsertionSettings, QuenchSettings
 
-PROTOCOLS = ["quench", "basin-hopping", "cooling", "insertion"]
+PROTOCOLS = ["quench", "basin-hopping", "cooling", "insertion", "equilibrium"]
 
 
 def add_arguments(p):
     q, c = QuenchSettings, CoolingSettings
     p.add_argument("catalog", help="catalogue file (.h5); the sample is added to it")
     p.add_argument("--protocol", required=True, choices=PROTOCOLS,
-                   help="quench (random starts), basin-hopping, cooling (protocol 1), insertion (protocol 2)")
+                   help="quench (random starts), basin-hopping, cooling (protocol 1), insertion (protocol 2), "
+                        "equilibrium (constant-T Langevin chains with periodic quenches)")
     p.add_argument("--composition", default=None, help="the composition to sample, e.g. 3S3L (required)")
     p.add_argument("--runs", type=int, default=10000, help="quenches, or basin-hopping steps in all (default 10000)")
     add_seed(p)
@@ -32,6 +33,8 @@ def add_arguments(p):
     p.add_argument("--pull", type=float, default=q.pull,
                    help=f"quench/basin-hopping: centroid pull during the first descent, eps_LL/sigma_LL^2 "
                         f"(default {q.pull}; 0 = none)")
+    p.add_argument("--temperature", type=float, default=None, help="equilibrium: k_B T, eps_LL (default 0.1)")
+    p.add_argument("--chains", type=int, default=None, help="equilibrium: independent trajectories (default 4)")
     p.add_argument("--min-classified", type=float, default=None,
                    help="refuse to store a sample with fewer classified runs than this fraction (default 0.01)")
     p.add_argument("--keep-failed", action="store_true", help="store the sample even below --min-classified")
@@ -44,15 +47,12 @@ def _given(args, *names) -> dict:
 
 
 def _store(path, catalog, entry, samples, args):
-    """Merge the samples into the file as it is now (under its lock); on a conflict they are kept
-    in a side file (landscape.updates).  Samples with too few classified runs are refused."""
+    """Merge into the file as it is now (landscape.updates); refuse samples with too few classified runs."""
     from landscape.sampling import MIN_CLASSIFIED, check_classified
     from landscape.updates import merge_samples, update_catalog
 
-    if not args.keep_failed:
-        for sample in samples.values():
-            check_classified(sample, MIN_CLASSIFIED if args.min_classified is None else args.min_classified)
-
+    for sample in samples.values() if not args.keep_failed else ():
+        check_classified(sample, MIN_CLASSIFIED if args.min_classified is None else args.min_classified)
     certificates = [c.certificate for c in entry.clusters]
     entry.samples.update(samples)
     update_catalog(path, merge_samples(path, (entry.n_s, entry.n_l), samples, certificates), computed=catalog)
@@ -62,7 +62,7 @@ def run(args) -> int:
     from landscape.addresses import one_entry
     from landscape.catalog import read_catalog
     from landscape.errors import InputError
-    from landscape.protocols import all_orders, sample_all_orders, sample_protocol
+    from landscape.protocols import all_orders, sample_all_orders, sample_equilibrium, sample_protocol
     from landscape.sampling import check_sample_name, hopping_for_runs, sample_basin_hopping, sample_quench
 
     catalog = read_catalog(args.catalog)
@@ -84,6 +84,9 @@ def run(args) -> int:
         elif args.protocol == "basin-hopping":
             sample = sample_basin_hopping(entry, pot, growth, hopping_for_runs(args.runs, s, args.pull), name,
                                           n_workers)
+        elif args.protocol == "equilibrium":
+            eq = EquilibriumSettings(**_given(args, "temperature", "chains", "dt", "gamma", "packing"))
+            sample = sample_equilibrium(entry, pot, growth, eq, args.runs, s, name, n_workers)
         elif args.protocol == "cooling":
             cooling = CoolingSettings(**_given(args, "t0", "rate", "dt", "gamma", "packing", "boundary"))
             sample = sample_protocol(entry, pot, growth, cooling, args.runs, s, name, n_workers, progress=tick)

@@ -75,3 +75,16 @@ def test_time_step_limit_follows_the_stiffest_pair():
     check_time_step(stiff, CoolingSettings().dt)          # the default is safe for every shipped potential
     with pytest.raises(InputError, match="use --dt <="):
         check_time_step(stiff, 0.03)
+
+
+def test_equilibrium_chains_reproducible_and_accounted(catalog_12_6):
+    from landscape.protocols import sample_equilibrium
+    from landscape.settings import EquilibriumSettings
+    entry = catalog_12_6.entries[(2, 2)]
+    eq = EquilibriumSettings(temperature=0.2, chains=3, interval=50, burn_in=200)
+    one = sample_equilibrium(entry, catalog_12_6.potential, catalog_12_6.settings, eq, 301, 4, "e", workers=1)
+    two = sample_equilibrium(entry, catalog_12_6.potential, catalog_12_6.settings, eq, 301, 4, "e", workers=2)
+    assert np.array_equal(one.counts, two.counts)
+    assert one.classified + one.n_fragmented + one.n_unstable + one.n_unknown + one.n_not_placed == 301
+    assert one.n_fragmented == 0                     # the closed cell keeps the cluster whole
+    assert one.parameters["temperature"] == 0.2 and one.protocol == "equilibrium"
