@@ -40,7 +40,7 @@ import numpy as np
 from landscape import __version__
 from landscape.cluster import Catalog, Cluster, CompositionEntry, End, Sample, STAT_KEYS, TransitionState
 from landscape.composition import composition_name, parse_composition
-from landscape.contacts import CONTACT_RULE
+from landscape.contacts import CONTACT_RULE, contact_names, parse_contact_names
 from landscape.errors import InputError
 from landscape.labels import CANONICAL_GEOMETRY_RULE
 from landscape.potential import Potential
@@ -121,14 +121,6 @@ def _read_sample(name: str, group: h5py.Group) -> Sample:
                   created=_text(a["created"]), n_not_placed=n_not_placed)
 
 
-def _pairs_text(pairs, species) -> str:
-    return " ".join(f"{'SL'[species[i]]}{i}-{'SL'[species[j]]}{j}" for i, j in pairs)
-
-
-def _pairs(text: str) -> list:
-    return [tuple(int(part[1:]) for part in pair.split("-")) for pair in text.split()]
-
-
 def _write_transition_states(group: h5py.Group, entry) -> None:
     tss, n = entry.transition_states, entry.n
     T = len(tss)
@@ -146,8 +138,8 @@ def _write_transition_states(group: h5py.Group, entry) -> None:
         group[f"end{side}_variant"] = np.array([t.ends[side].variant for t in tss], dtype=np.int64)
         group[f"end{side}_energy"] = np.array([t.ends[side].energy for t in tss], dtype=float)
     group["degenerate"] = np.array([t.degenerate for t in tss], dtype=bool)
-    group.create_dataset("broken", data=[_pairs_text(t.broken, t.species) for t in tss], dtype=_STR)
-    group.create_dataset("made", data=[_pairs_text(t.made, t.species) for t in tss], dtype=_STR)
+    group.create_dataset("broken", data=[contact_names(t.broken, t.species) for t in tss], dtype=_STR)
+    group.create_dataset("made", data=[contact_names(t.made, t.species) for t in tss], dtype=_STR)
     group.create_dataset("found_by", data=[t.found_by for t in tss], dtype=_STR)
     group["step_agrees"] = np.array([t.step_agrees for t in tss], dtype=bool)
     group["first_start"] = np.array([t.first_start for t in tss], dtype=np.int64)
@@ -162,7 +154,7 @@ def _read_transition_states(group: h5py.Group):
         out.append(TransitionState(d["positions"][k].astype(float), d["species"][k].astype(np.int64),
                                    float(d["energy"][k]), _text(d["certificate"][k]),
                                    d["hessian_eigenvalues"][k].astype(float), float(d["gradient_max"][k]), ends,
-                                   _pairs(_text(d["broken"][k])), _pairs(_text(d["made"][k])),
+                                   parse_contact_names(_text(d["broken"][k])), parse_contact_names(_text(d["made"][k])),
                                    _text(d["found_by"][k]), bool(d["step_agrees"][k]), int(d["first_start"][k])))
     connect = {k[len("connect_"):]: _plain(v) for k, v in group.attrs.items() if k.startswith("connect_")}
     return out, connect

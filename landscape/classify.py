@@ -98,12 +98,11 @@ class Classifier:
             label = certificate(adjacency, species)
             if len(self._labels) < 200_000:
                 self._labels[key] = label
-        if self.index.has_label(label):
-            k = self.index.find(label, u, x.reshape(N, 2), species)
-            if k >= 0:
-                # the same minimum as a catalogued MS one (the same rule as growth's)
-                c = self.index.items[k]
-                return Outcome(KNOWN, c.index, c.variant, u)
+        k = self.index.find(label, u, x.reshape(N, 2), species)
+        if k >= 0:
+            # the same minimum as a catalogued MS one (the same rule as growth's)
+            c = self.index.items[k]
+            return Outcome(KNOWN, c.index, c.variant, u)
         report = assess(x, species, self.potential, gmax, self.minimiser)
         if report.verdict == "disconnected":
             return Outcome(FRAGMENTED, energy=u, verdict=report.verdict)

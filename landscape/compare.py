@@ -77,12 +77,6 @@ def compare_entries(a: CompositionEntry, b: CompositionEntry, threshold: float =
     return matches
 
 
-def contact_names(pairs: list, entry: CompositionEntry) -> str:
-    """Contacts (i, j) in stored order as 'S0-L3 ...' (species letter, stored position)."""
-    species = entry.clusters[0].species
-    return " ".join(f"{'SL'[species[i]]}{i}-{'SL'[species[j]]}{j}" for i, j in pairs)
-
-
 def rank_by_distance(positions: np.ndarray, species: np.ndarray, entry: CompositionEntry) -> list:
     """Every cluster of the entry with its Delta R to a given configuration (positions (N, 2),
     species (N,)), nearest first: [(delta_r, Cluster), ...]."""

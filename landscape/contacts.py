@@ -34,6 +34,16 @@ def contact_pairs(adjacency: np.ndarray) -> np.ndarray:
     return np.stack([i, j], axis=1)
 
 
+def contact_names(pairs, species: np.ndarray) -> str:
+    """Pairs (i, j) of stored positions as 'S0-L3 S1-S2' (species letter and position)."""
+    return " ".join(f"{'SL'[species[i]]}{i}-{'SL'[species[j]]}{j}" for i, j in pairs)
+
+
+def parse_contact_names(text: str) -> list[tuple[int, int]]:
+    """The inverse of contact_names: 'S0-L3 S1-S2' -> [(0, 3), (1, 2)]."""
+    return [tuple(int(part[1:]) for part in pair.split("-")) for pair in text.split()]
+
+
 def is_connected(adjacency: np.ndarray) -> bool:
     """One connected piece?  Breadth-first over the boolean adjacency (N <= 10: a few steps)."""
     seen = np.zeros(adjacency.shape[0], dtype=bool)

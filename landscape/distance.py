@@ -92,14 +92,14 @@ def align(a: np.ndarray, species_a: np.ndarray, b: np.ndarray, species_b: np.nda
     return Alignment(distance, perm, reflected, aligned)
 
 
-def _rotation_angle(A: np.ndarray, P: np.ndarray) -> float:
+def rotation_angle(A: np.ndarray, P: np.ndarray) -> float:
     """The angle theta whose rotation of P (N, 2) best matches A (N, 2)."""
     dot = np.sum(A * P)
     cross = np.sum(A[:, 0] * P[:, 1] - A[:, 1] * P[:, 0])
     return float(np.arctan2(-cross, dot))
 
 
-def _rotate(P: np.ndarray, theta: float) -> np.ndarray:
+def rotate(P: np.ndarray, theta: float) -> np.ndarray:
     c, s = np.cos(theta), np.sin(theta)
     return P @ np.array([[c, s], [-s, c]])
 
@@ -114,22 +114,22 @@ def _align_by_assignment(a, A, B, species, base) -> Alignment:
         for theta in np.linspace(0.0, 2.0 * np.pi, 72, endpoint=False):
             perm = np.arange(len(species))
             for _ in range(50):
-                R = _rotate(Bm, theta)
+                R = rotate(Bm, theta)
                 new = np.empty_like(perm)
                 for g in groups:
                     cost = ((A[g, None, :] - R[None, g, :]) ** 2).sum(-1)
                     rows, cols = linear_sum_assignment(cost)
                     new[g[rows]] = g[cols]
-                theta = _rotation_angle(A, Bm[new])
+                theta = rotation_angle(A, Bm[new])
                 if np.array_equal(new, perm):
                     break
                 perm = new
-            d2 = float(np.sum((A - _rotate(Bm[perm], theta)) ** 2))
+            d2 = float(np.sum((A - rotate(Bm[perm], theta)) ** 2))
             if best is None or d2 < best[0] - 1e-14:
                 best = (d2, base[perm], reflected, theta)
     d2, perm, reflected, theta = best
     Bm = B * np.array([1.0, -1.0]) if reflected else B
-    aligned = _rotate(Bm[perm], theta) + a.mean(axis=0)
+    aligned = rotate(Bm[perm], theta) + a.mean(axis=0)
     return Alignment(float(np.sqrt(np.sum((a - aligned) ** 2))), perm, reflected, aligned, exact=False)
 
 

@@ -34,6 +34,18 @@ def _records(catalog, entries):
             yield e, c
 
 
+def extxyz_frame(entry, c, diameters) -> str:
+    """One cluster as an extxyz frame (the layout in this module's docstring); diameters (2,)."""
+    lines = [str(c.n),
+             'Properties=species:S:1:pos:R:3:bubble:S:1:diameter:R:1:radius:R:1 pbc="F F F" '
+             f"composition={entry.name} index={c.index} energy={float(c.energy)!r} "
+             f"energy_per_bubble={float(c.energy_per_bubble)!r} n_contacts={c.n_contacts} "
+             f"class={c.contact_class} certificate={CERTIFICATE_PREFIX}{c.certificate}"]
+    lines += [f"X {float(x)!r} {float(y)!r} 0.0 {SPECIES_NAMES[s]} {float(diameters[s])!r} "
+              f"{float(contact_radius(diameters[s]))!r}" for (x, y), s in zip(c.positions, c.species)]
+    return "\n".join(lines) + "\n"
+
+
 def cluster_record(entry, cluster, sample=None) -> dict:
     """One cluster as plain values (what `clusters query` and the JSON export show):
     n, composition, index, energy_per_bubble, n_contacts, class, certificate,
@@ -72,14 +84,7 @@ def export(catalog, entries, fmt: str, path: str) -> int:
 
     def extxyz(f):
         for e, c in rows:
-            f.write(f"{c.n}\n")
-            f.write('Properties=species:S:1:pos:R:3:bubble:S:1:diameter:R:1:radius:R:1 pbc="F F F" '
-                    f"composition={e.name} index={c.index} energy={float(c.energy)!r} "
-                    f"energy_per_bubble={float(c.energy_per_bubble)!r} n_contacts={c.n_contacts} "
-                    f"class={c.contact_class} certificate={CERTIFICATE_PREFIX}{c.certificate}\n")
-            for (x, y), s in zip(c.positions, c.species):
-                f.write(f"X {float(x)!r} {float(y)!r} 0.0 {SPECIES_NAMES[s]} {float(d[s])!r} "
-                        f"{float(contact_radius(d[s]))!r}\n")
+            f.write(extxyz_frame(e, c, d))
 
     def as_json(f):
         json.dump([dict(cluster_record(e, c), energy=c.energy) for e, c in rows], f, indent=1)

@@ -21,8 +21,9 @@ import tempfile
 from html import escape
 
 from landscape.cluster import MINIMUM, Catalog, CompositionEntry
+from landscape.contacts import contact_names
 from landscape.errors import InputError
-from landscape.export import contact_radius
+from landscape.export import extxyz_frame
 from landscape.potential import SPECIES_NAMES
 from landscape.svg import cluster_svg, disconnectivity_svg
 
@@ -111,21 +112,11 @@ def composition_page(catalog: Catalog, entry: CompositionEntry) -> str:
     return _page(f"{entry.name}: {len(entry.clusters)} clusters ({_name(catalog)})", body + SCRIPT)
 
 
-def _extxyz(catalog: Catalog, entry: CompositionEntry, c) -> str:
-    d = catalog.potential.diameters
-    lines = [str(c.n), f'Properties=species:S:1:pos:R:3:bubble:S:1:diameter:R:1:radius:R:1 composition={entry.name} '
-             f"index={c.index} energy={c.energy!r}"]
-    lines += [f"X {x!r} {y!r} 0.0 {SPECIES_NAMES[s]} {float(d[s])!r} {contact_radius(d[s])!r}"
-              for (x, y), s in zip(c.positions.tolist(), c.species)]
-    return "\n".join(lines) + "\n"
-
-
 def cluster_page(catalog: Catalog, entry: CompositionEntry, c) -> str:
     from urllib.parse import quote
     csv = "species,x,y\n" + "".join(f"{SPECIES_NAMES[s]},{x!r},{y!r}\n" for (x, y), s in
                                     zip(c.positions.tolist(), c.species))
-    pairs = [f"{SPECIES_NAMES[c.species[i]]}{i}-{SPECIES_NAMES[c.species[j]]}{j}"
-             for i in range(c.n) for j in range(i + 1, c.n) if c.adjacency[i, j]]
+    pairs = contact_names([(i, j) for i in range(c.n) for j in range(i + 1, c.n) if c.adjacency[i, j]], c.species)
     parents = " ".join(f'<a href="../{p.split(":")[0]}/{p.split(":")[1].split("v")[0]}.html">{escape(p)}</a>'
                        if ":" in p else escape(p) for p in c.parents) or "-"
     facts = _table(["what", "value"], [
@@ -153,8 +144,8 @@ def cluster_page(catalog: Catalog, entry: CompositionEntry, c) -> str:
     body = (f"<div>{cluster_svg(c, catalog.potential, 260)}</div>{facts}"
             f"<h2>Coordinates (sigma_LL)</h2><pre id='coords'>{escape(csv)}</pre>"
             f'<p><a download="{entry.name}_{c.index}.csv" href="data:text/csv,{quote(csv)}">CSV</a> '
-            f'<a download="{entry.name}_{c.index}.xyz" href="data:text/plain,{quote(_extxyz(catalog, entry, c))}">'
-            f"extxyz</a></p><h2>Contacts</h2><p>{' '.join(pairs)}</p>"
+            f'<a download="{entry.name}_{c.index}.xyz" href="data:text/plain,{quote(extxyz_frame(entry, c, catalog.potential.diameters))}">'
+            f"extxyz</a></p><h2>Contacts</h2><p>{pairs}</p>"
             f"<h2>Hessian eigenvalues</h2><p>{' '.join(f'{w:.4g}' for w in c.eigenvalues)}</p>"
             f"<h2>Probabilities</h2>{probs}<h2>Transition states</h2>{network}")
     return _page(f"{entry.name} cluster {c.index}", body, up="../")

@@ -34,6 +34,7 @@ def point_group_order(positions: np.ndarray, species: np.ndarray, adjacency: np.
     improper) realises on the coordinates within tol (sigma_LL)."""
     import pynauty
 
+    from landscape.distance import rotate, rotation_angle
     from landscape.labels import _automorphisms, _graph
 
     generators = pynauty.autgrp(_graph(adjacency, species))[0]
@@ -43,12 +44,7 @@ def point_group_order(positions: np.ndarray, species: np.ndarray, adjacency: np.
         target = centred[list(perm)]
         for mirror in (False, True):
             source = centred * np.array([1.0, -1.0]) if mirror else centred
-            dot = np.sum(source * target)
-            cross = np.sum(source[:, 0] * target[:, 1] - source[:, 1] * target[:, 0])
-            theta = np.arctan2(cross, dot)
-            c, s = np.cos(theta), np.sin(theta)
-            rotated = source @ np.array([[c, s], [-s, c]])
-            if np.max(np.abs(rotated - target)) < tol:
+            if np.max(np.abs(rotate(source, rotation_angle(target, source)) - target)) < tol:
                 order += 1
     return order
 

@@ -20,6 +20,7 @@ import contextlib
 import datetime as _dt
 import fcntl
 import os
+import time
 
 import numpy as np
 
@@ -178,3 +179,21 @@ def chain(*merges):
                 current, changed = result, True
         return current if changed else None
     return merge
+
+
+class Checkpoints:
+    """Write the catalogue so far at most every SECONDS of growth, so that a
+    killed build loses at most that much work besides the composition in progress."""
+
+    SECONDS = 10.0
+
+    def __init__(self, out: str, fresh: bool):
+        self.out, self.fresh, self.last, self.writes = out, fresh, time.perf_counter(), 0
+
+    def __call__(self, catalog):
+        if time.perf_counter() - self.last < self.SECONDS:
+            return
+        update_catalog(self.out, merge_build(self.out, catalog, fresh=self.fresh), computed=catalog)
+        self.fresh = False           # the file now holds this build's compositions
+        self.last = time.perf_counter()
+        self.writes += 1

@@ -8,6 +8,7 @@ import time
 from landscape.cli._common import (COMPLETE_HEADERS, add_hopping_options, add_quiet, add_workers, completeness_rows,
                                    counts_table, format_table, hopping_settings, progress_wanted, workers)
 from landscape.composition import NMAX_LIMIT
+from landscape.updates import Checkpoints
 
 
 def add_arguments(p):
@@ -26,25 +27,6 @@ def add_arguments(p):
                    help="grow everything again and replace --out (its completeness results and samples are dropped)")
     p.add_argument("--complete", action="store_true", help="run the basin-hopping completeness check after growth")
     add_hopping_options(p)
-
-
-class Checkpoints:
-    """Write the catalogue so far at most every SECONDS of growth, so that a
-    killed build loses at most that much work besides the composition in progress."""
-
-    SECONDS = 10.0
-
-    def __init__(self, out: str, fresh: bool):
-        self.out, self.fresh, self.last, self.writes = out, fresh, time.perf_counter(), 0
-
-    def __call__(self, catalog):
-        from landscape.updates import merge_build, update_catalog
-        if time.perf_counter() - self.last < self.SECONDS:
-            return
-        update_catalog(self.out, merge_build(self.out, catalog, fresh=self.fresh), computed=catalog)
-        self.fresh = False           # the file now holds this build's compositions
-        self.last = time.perf_counter()
-        self.writes += 1
 
 
 def run(args) -> int:

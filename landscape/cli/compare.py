@@ -21,7 +21,8 @@ def add_arguments(p):
 def run(args) -> int:
     from landscape.addresses import parse_compositions
     from landscape.catalog import read_catalog
-    from landscape.compare import compare_entries, contact_names, rank_by_distance
+    from landscape.compare import compare_entries, rank_by_distance
+    from landscape.contacts import contact_names
     from landscape.composition import composition_name
     from landscape.coordinates import read_coordinates
     from landscape.errors import InputError
@@ -54,7 +55,8 @@ def run(args) -> int:
         ea, eb = a.entries[key], b.entries[key]
         matches = compare_entries(ea, eb, args.threshold)
         rows = [[m.status, m.index_a or "-", m.index_b or "-", m.delta_r,
-                 contact_names(m.opened, ea) or "-", contact_names(m.closed, ea) or "-"] for m in matches]
+                 contact_names(m.opened, ea.clusters[0].species) or "-",
+                 contact_names(m.closed, ea.clusters[0].species) or "-"] for m in matches]
         counts = {st: sum(m.status == st for m in matches) for st in ("same", "changed", "only-in-A", "only-in-B")}
         print(f"# {ea.name}: A = {args.catalog_a} ({len(ea.clusters)}), B = {args.catalog_b} "
               f"({len(eb.clusters)}): " + ", ".join(f"{v} {k}" for k, v in counts.items()))
