@@ -133,18 +133,46 @@ def run_search(task):
     return run_chain(task) if isinstance(task, ChainTask) else quench_outcomes(task)
 
 
+@dataclass
+class CheckPlan:
+    """The searches of one composition's check, before they run: one classifier for both."""
+
+    entry: CompositionEntry
+    hopping: HoppingSettings
+    quenches: int
+    quench: QuenchSettings
+    chains: list
+    blocks: list
+
+    @property
+    def tasks(self) -> list:
+        return self.chains + self.blocks
+
+
+def plan_check(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettings, quenches: int = 0,
+               quench: QuenchSettings = QuenchSettings()) -> CheckPlan:
+    """The basin-hopping chains and the blocks of `quenches` random quenches (seed hopping.seed)."""
+    classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings)
+    chains = chain_tasks(entry, classifier, hopping)
+    blocks = survey_tasks(entry, classifier, quenches, hopping.seed, quench) if quenches else []
+    return CheckPlan(entry, hopping, quenches, quench, chains, blocks)
+
+
 def check_composition(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettings,
                       workers: int = 1, quenches: int = 0, quench: QuenchSettings = QuenchSettings()
                       ) -> CompositionCheck:
     """Basin hopping (and `quenches` random quenches, seed hopping.seed) on one composition; adds
     the new minima and appends the check's record to the entry's completeness history."""
-    classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings)   # one for both searches
-    chains = chain_tasks(entry, classifier, hopping)
-    blocks = survey_tasks(entry, classifier, quenches, hopping.seed, quench) if quenches else []
-    # one map for both searches: one round trip per composition on a Dask cluster
-    results = map_tasks(run_search, chains + blocks, workers)
-    report = merge_chains(entry, catalog.settings, hopping, results[:len(chains)])
-    survey = merge_survey(quenches, catalog.settings, results[len(chains):]) if quenches else None
+    plan = plan_check(catalog, entry, hopping, quenches, quench)
+    return finish_check(catalog, plan, map_tasks(run_search, plan.tasks, workers))
+
+
+def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> CompositionCheck:
+    """Merge the results of a plan's tasks (in task order), add what they found that is not
+    catalogued, and append the check's record to the entry's completeness history."""
+    entry, hopping, quenches, quench = plan.entry, plan.hopping, plan.quenches, plan.quench
+    report = merge_chains(entry, catalog.settings, hopping, results[:len(plan.chains)])
+    survey = merge_survey(quenches, catalog.settings, results[len(plan.chains):]) if quenches else None
     known_clusters = {k[0] for k in report.visited_known}
     new = list(report.new_clusters)
     union = MinimaIndex.of(new, catalog.settings)
@@ -211,7 +239,7 @@ def check_composition(catalog: Catalog, entry: CompositionEntry, hopping: Hoppin
 def run_completeness(catalog: Catalog, entries: list[CompositionEntry], hopping: HoppingSettings,
                      workers: int = 1, progress: bool = False, survey: SurveySettings = SurveySettings(),
                      after_each=None) -> list[CompositionCheck]:
-    """check_composition for each entry, in order, each with the budget `survey` gives it
+    """The check of each entry (as check_composition), merged in order, each with the budget `survey` gives it
     (hopping.steps is replaced by survey.steps_for; quenches by survey.quenches_for).
     after_each(check) is called with each composition's check as it ends (a build's checkpoint)."""
     bar = None
@@ -219,13 +247,20 @@ def run_completeness(catalog: Catalog, entries: list[CompositionEntry], hopping:
         from tqdm import tqdm
         bar = tqdm(total=len(entries), unit="composition", desc="completeness check", leave=False)
     records = []
+    plans = []
+    for entry in entries:
+        minima = len(entry.all_minima())
+        chains = dataclasses.replace(hopping, steps=survey.steps_for(minima, hopping.chains))
+        quench = QuenchSettings(packing=survey.packing, pull=hopping.pull)
+        plans.append(plan_check(catalog, entry, chains, survey.quenches_for(minima), quench))
     try:
-        with Pool(workers):     # every composition's searches share these workers
-            for entry in entries:
-                minima = len(entry.all_minima())
-                chains = dataclasses.replace(hopping, steps=survey.steps_for(minima, hopping.chains))
-                quench = QuenchSettings(packing=survey.packing, pull=hopping.pull)
-                records.append(check_composition(catalog, entry, chains, workers, survey.quenches_for(minima), quench))
+        # one map for every composition: the workers never wait at the end of a composition
+        # (nor a Dask cluster for a round trip); results arrive in task order, so each
+        # composition is merged, and checkpointed, as soon as its last task is in
+        with Pool(workers) as pool:
+            results = pool.map(run_search, [t for plan in plans for t in plan.tasks], chunksize=1)
+            for plan in plans:
+                records.append(finish_check(catalog, plan, [next(results) for _ in plan.tasks]))
                 if after_each is not None:
                     after_each(records[-1])
                 if bar is not None:

@@ -112,6 +112,15 @@ class Classifier:
         self.minimiser = settings.minimiser
         self.gradient_tol = settings.gradient_tol
 
+    def __getstate__(self) -> dict:
+        # a task sent to a worker carries its classifier: pickle the look-up, not the clusters
+        state = dict(self.__dict__)
+        if "_lean" not in state:
+            self.__dict__["_lean"] = self.index.lean()
+        state["index"] = self.__dict__["_lean"]
+        state.pop("_lean", None)
+        return state
+
     @classmethod
     def for_entry(cls, entry: CompositionEntry, potential: Potential, settings: GrowthSettings) -> "Classifier":
         return cls(MinimaIndex.of(entry.all_minima(), settings), len(entry.clusters), potential, settings)

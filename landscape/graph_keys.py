@@ -119,3 +119,12 @@ def block_keys(xs, species, r_contact):
         orders[k] = order
         fps[k] = fingerprint_of(r, species)
     return connected, keys, orders, fps
+
+
+@njit(cache=True)
+def fingerprints_within(a, b, tol):
+    """max_k |a_k - b_k| < tol for two fingerprints (False if either holds a NaN)."""
+    for k in range(a.shape[0]):
+        if not abs(a[k] - b[k]) < tol:
+            return False
+    return True

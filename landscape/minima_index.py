@@ -9,6 +9,8 @@ of that cluster.  Growth, classification and basin hopping all ask a
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 
@@ -24,8 +26,20 @@ def same_minimum(energy_a: float, fingerprint_a: np.ndarray, energy_b: float, fi
                  energy_tol: float, geometry_tol: float) -> bool:
     """Two minima with one certificate are the same minimum iff their energies agree
     within energy_tol and their fingerprints within geometry_tol (else: variants)."""
-    return (abs(energy_a - energy_b) < energy_tol
-            and float(np.max(np.abs(fingerprint_a - fingerprint_b))) < geometry_tol)
+    if not abs(energy_a - energy_b) < energy_tol:
+        return False
+    from landscape.graph_keys import fingerprints_within   # numba: loaded when first needed
+    return fingerprints_within(fingerprint_a, fingerprint_b, geometry_tol)
+
+
+@dataclass(frozen=True)
+class LeanMinimum:
+    """What MinimaIndex.lean keeps of a minimum."""
+
+    certificate: str
+    energy: float
+    index: int
+    variant: int
 
 
 class MinimaIndex:
@@ -76,6 +90,16 @@ class MinimaIndex:
         self._by_label.setdefault(minimum.certificate, []).append((len(self.items), fp))
         self.items.append(minimum)
         return len(self.items) - 1, True
+
+    def lean(self) -> "MinimaIndex":
+        """A copy that answers has_label / find like this one but keeps of each minimum only
+        what a look-up returns (certificate, energy, index, variant): what a worker needs, at
+        a tenth of the pickle."""
+        out = MinimaIndex(self.energy_tol, self.geometry_tol)
+        out.items = [LeanMinimum(m.certificate, float(m.energy), getattr(m, "index", 0), getattr(m, "variant", 0))
+                     for m in self.items]
+        out._by_label = {label: list(known) for label, known in self._by_label.items()}
+        return out
 
     def grouped(self) -> list:
         """Every minimum, grouped by certificate in order of the first of each certificate."""

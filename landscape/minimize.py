@@ -46,12 +46,13 @@ def _dot(a, b):
 @njit(cache=True)
 def biggest_step(d):
     """Largest single-bubble displacement in a step d, shape (2N,)."""
+    # one square root of the largest square: the same number (sqrt is monotonic and correctly rounded)
     biggest = 0.0
     for i in range(d.shape[0] // 2):
-        step = np.sqrt(d[2 * i] ** 2 + d[2 * i + 1] ** 2)
+        step = d[2 * i] ** 2 + d[2 * i + 1] ** 2
         if step > biggest:
             biggest = step
-    return biggest
+    return np.sqrt(biggest)
 
 
 @njit(cache=True)
@@ -82,7 +83,8 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
     escapes = 0
     max_escapes = 20
     while it < max_iter:
-        if _max_abs(g) < gtol:
+        gmax = _max_abs(g)
+        if gmax < gtol:
             status = CONVERGED
             break
         # two-loop recursion: d = -H_k g
@@ -90,7 +92,9 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
         for j in range(D):
             d[j] = -g[j]
         for k in range(stored):
-            idx = (head - 1 - k) % M
+            idx = head - 1 - k
+            if idx < 0:
+                idx += M
             a = 0.0
             for j in range(D):
                 a += S[idx, j] * d[j]
@@ -101,7 +105,9 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
         for j in range(D):
             d[j] *= gamma
         for k in range(stored - 1, -1, -1):
-            idx = (head - 1 - k) % M
+            idx = head - 1 - k
+            if idx < 0:
+                idx += M
             beta = 0.0
             for j in range(D):
                 beta += Y[idx, j] * d[j]
@@ -109,7 +115,7 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
             for j in range(D):
                 d[j] += c * S[idx, j]
         slope = _dot(g, d)
-        if slope >= 0.0 or _max_abs(g) > 1e3:
+        if slope >= 0.0 or gmax > 1e3:
             # Not a descent direction, or deep overlap where curvature pairs
             # span tens of decades and poison the memory: plain capped descent.
             for j in range(D):

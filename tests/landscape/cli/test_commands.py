@@ -252,7 +252,7 @@ def test_a_build_stopped_during_its_check_resumes_with_the_unchecked(capsys, tmp
     from landscape.catalog import read_catalog
     from landscape.updates import Checkpoints
     monkeypatch.setattr(Checkpoints, "SECONDS", 0.0)        # a checkpoint after every composition
-    real, calls = completeness.check_composition, []
+    real, calls = completeness.finish_check, []
 
     def stop_at_the_sixth(*args, **kwargs):
         calls.append(1)
@@ -260,13 +260,13 @@ def test_a_build_stopped_during_its_check_resumes_with_the_unchecked(capsys, tmp
             raise KeyboardInterrupt
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(completeness, "check_composition", stop_at_the_sixth)
+    monkeypatch.setattr(completeness, "finish_check", stop_at_the_sixth)
     argv = ["build", "--nmax", "4", "--complete", "--workers", "1", "--quiet", "--steps", "20", "--quenches", "50"]
     path, whole = tmp_path / "stopped.h5", tmp_path / "whole.h5"
     assert run(capsys, *argv, "--out", str(path))[0] == 130
     checked = [k for k, e in read_catalog(str(path)).entries.items() if e.completeness]
     assert len(checked) == 5                     # the five checks before the interruption were kept
-    monkeypatch.setattr(completeness, "check_composition", real)
+    monkeypatch.setattr(completeness, "finish_check", real)
     code, _, err = run(capsys, *argv, "--out", str(path))
     assert code == 0 and "not yet checked" in err
     assert run(capsys, *argv, "--out", str(whole))[0] == 0
