@@ -32,10 +32,10 @@ for name in lj12-6_jkr lj30-50_jkr; do
     clusters sample "$f" --protocol cooling --composition 3S3L --runs 10000 --rate 0.1 --t0 0.2 --boundary open \
         --seed 1 --name protocol1-open-R0.1-T0.2
 done
-# transition states: every composition of (12,6) JKR, N <= 6 of the others (the (30,50) search
-# leaves many components apart and its double-ended stage is slow there; see README)
-clusters connect catalogs/lj12-6_jkr.h5 --seed 1 --quiet
-for name in lj12-6_cubic lj12-6_uniform lj15-8_jkr lj20-10_jkr lj30-50_jkr; do
-    clusters connect "catalogs/$name.h5" --n 6 --seed 1 --quiet
-    for n in 3 4 5; do clusters connect "catalogs/$name.h5" --n $n --seed 1 --quiet; done
+# transition states: every composition N <= 7 of (12,6) and (30,50) JKR, N <= 6 of the others
+for name in lj12-6_jkr lj30-50_jkr; do
+    for n in 3 4 5 6 7; do clusters connect "catalogs/$name.h5" --n $n --seed 1 --quiet; done
+done
+for name in lj12-6_cubic lj12-6_uniform lj15-8_jkr lj20-10_jkr; do
+    for n in 3 4 5 6; do clusters connect "catalogs/$name.h5" --n $n --seed 1 --quiet; done
 done

@@ -241,8 +241,10 @@ class ConnectSettings(_Settings):
 
     From every catalogued minimum, eigenvector following starts along every non-trivial Hessian
     mode in both directions, plus `perturbations` starts per minimum from a Gaussian displacement
-    (std `perturbation_size`) along a random direction; then double-ended searches between
-    components of the network that are still apart."""
+    (std `perturbation_size`) along a random direction, plus (with `walks`) one floppy walk per
+    contact (landscape.floppy: the contact broken, the cluster moved along the one floppy mode
+    left until another contact forms, eigenvector following from the walk's highest point); then
+    double-ended searches between components of the network that are still apart."""
 
     perturbations: int = 2           # random starts per minimum
     perturbation_size: float = 0.15  # sigma_LL
@@ -253,6 +255,9 @@ class ConnectSettings(_Settings):
     descent_step: float = 0.01       # step off the TS along +/- its negative mode, sigma_LL
     check_step: float = 0.003        # the same with a smaller step: both must end alike
     descent_max_step: float = 0.02   # largest bubble step of the descents, sigma_LL
+    walks: bool = True               # floppy walks, one per contact of every minimum
+    walk_step: float = 0.05          # largest bubble step along the floppy mode, sigma_LL
+    walk_steps: int = 400            # most steps of one walk
     images: int = 16                 # images of a double-ended (nudged elastic band) search
     pairs: int = 3                   # double-ended pairs tried per unconnected component
     seed: int = 0
@@ -262,7 +267,7 @@ class ConnectSettings(_Settings):
     # step that suits (12,6) breaks a (30,50) contact (0.057 sigma_LL) outright.
     REFERENCE_WELL = 0.24445506025980787
     LENGTHS = ("perturbation_size", "push", "trust", "trust_max", "descent_step", "check_step",
-               "descent_max_step")
+               "descent_max_step", "walk_step")
 
     def for_well(self, width: float) -> "ConnectSettings":
         """These settings with every length scaled by width / REFERENCE_WELL (exactly these
@@ -283,6 +288,8 @@ class ConnectSettings(_Settings):
         _number("connect", "descent_step", self.descent_step, 1e-4, 0.1)
         _number("connect", "check_step", self.check_step, 1e-4, 0.1)
         _number("connect", "descent_max_step", self.descent_max_step, 1e-3, 0.5)
+        _number("connect", "walk_step", self.walk_step, 1e-4, 0.5)
+        _number("connect", "walk_steps", self.walk_steps, 1, 10**5, integer=True)
         _number("connect", "images", self.images, 3, 200, integer=True)
         _number("connect", "pairs", self.pairs, 0, 100, integer=True)
         check_seed(self.seed)

@@ -10,7 +10,10 @@ Search (ConnectSettings), for every minimum (clusters and variants):
      2N - 3 non-trivial Hessian modes, both ways;
   2. `perturbations` starts from a Gaussian displacement of the minimum, following the mode
      nearest a random direction (minimum k draws from SeedSequence(seed).spawn(minima)[k]);
-  3. for components of the network still apart: a climbing-image nudged elastic band between
+  3. a floppy walk per contact (landscape.floppy): the contact taken away, the cluster moved
+     along the one floppy mode left until another contact forms, then eigenvector following
+     from the highest point of the walk along the walk's direction (`walks`);
+  4. for components of the network still apart: a climbing-image nudged elastic band between
      the nearest minima (Delta R) of that component and the global minimum's, then eigenvector
      following from its highest image along the band's tangent.
 Connection: from each TS, a step of `descent_step` along +/- its negative eigenvector, then the
@@ -122,11 +125,66 @@ class SearchTask:
 
 
 def searches_per_minimum(n: int, settings: ConnectSettings) -> int:
-    return 2 * (2 * n - 3) + settings.perturbations
+    """Start ordinals reserved per minimum: 2(2N-3) mode starts, the perturbations, and one walk
+    for each pair that could be a contact (a minimum uses those of its contacts)."""
+    return 2 * (2 * n - 3) + settings.perturbations + (n * (n - 1) // 2 if settings.walks else 0)
 
 
-def search_from_minimum(task: SearchTask) -> tuple[int, list]:
-    """(searches converged, [TransitionState, ...]) from one minimum, in start order."""
+WALK_SEARCH_ITERATIONS = 200
+
+
+def saddle_near(x: np.ndarray, tangent: np.ndarray, species: np.ndarray, classifier: Classifier,
+                max_iterations: int = 3000):
+    """Eigenvector following from x (2N,) uphill along the mode nearest `tangent`, with trust
+    radii in units of the well width (a short-ranged well, 0.057 sigma for (30,50), needs steps
+    much finer than the single-ended defaults; the fine pair first): (x, U, max|grad|) or None."""
+    tables = classifier.potential.tables()
+    width = classifier.potential.well_width()
+    for trust, trust_max in ((0.04 * width, 0.18 * width), (0.2 * width, 0.9 * width)):
+        y, u, g, _, status = follow_mode(x.copy(), tangent, species, *tables, classifier.minimiser.gradient_tol,
+                                         max_iterations, trust, trust_max)
+        if status == CONVERGED:
+            return y, u, g
+    return None
+
+
+def floppy_walk_saddles(x: np.ndarray, species: np.ndarray, classifier: Classifier, settings: ConnectSettings,
+                        first_start: int) -> tuple[int, int, list]:
+    """One floppy walk per contact of the minimum x (2N,), in pair order, and a saddle search
+    from the highest point of each walk that ends in a new contact.
+    Returns (walks, walks ending in a new contact, [TransitionState, ...])."""
+    from landscape.contacts import contact_pairs
+    from landscape.energy import energy
+    from landscape.floppy import NEW_CONTACT, floppy_walk
+    potential = classifier.potential
+    N = species.shape[0]
+    contacts = contact_pairs(contact_matrix(x.reshape(N, 2), species, potential)).astype(np.int64)
+    overlap = 0.95 * potential.sigma
+    walks = to_contact = 0
+    found = []
+    for c, (i, j) in enumerate(contacts):
+        walks += 1
+        path, end = floppy_walk(x, species, potential.r_inflection, overlap, i, j,
+                                np.delete(contacts, c, axis=0), settings.walk_step, settings.walk_steps)
+        if end != NEW_CONTACT:
+            continue
+        to_contact += 1
+        u = np.array([energy(p, species, *potential.tables()) for p in path])
+        top = min(max(int(np.argmax(u)), 1), len(path) - 2)
+        # a walk's highest point is next to its saddle: eigenvector following converges there in
+        # under ten steps (4-7 for (30,50) 3S3L) or, in most other cases, not in thousands
+        saddle = saddle_near(path[top], path[top + 1] - path[top - 1], species, classifier, WALK_SEARCH_ITERATIONS)
+        if saddle is not None:
+            ts = judge_and_connect(*saddle, species, classifier, settings, "floppy-walk",
+                                   first_start + i * N + j - (i + 1) * (i + 2) // 2)
+            if ts is not None:
+                found.append(ts)
+    return walks, to_contact, found
+
+
+def search_from_minimum(task: SearchTask) -> tuple[int, list, int, int]:
+    """(searches converged, [TransitionState, ...], walks, walks ending in a new contact) from
+    one minimum, in start order."""
     s, species, potential = task.settings, task.species, task.classifier.potential
     x = task.positions.ravel().copy()
     values, vectors = projected_modes(x, species, *potential.tables())
@@ -149,7 +207,12 @@ def search_from_minimum(task: SearchTask) -> tuple[int, list]:
             ts = judge_and_connect(xs[k], us[k], gs[k], species, task.classifier, s, kinds[k], task.first_start + k)
             if ts is not None:
                 found.append(ts)
-    return int(np.count_nonzero(status == CONVERGED)), found
+    walks = to_contact = 0
+    if s.walks:
+        walks, to_contact, by_walks = floppy_walk_saddles(x, species, task.classifier, s,
+                                                          task.first_start + len(starts))
+        found += by_walks
+    return int(np.count_nonzero(status == CONVERGED)), found, walks, to_contact
 
 
 @dataclass
@@ -173,16 +236,7 @@ def _band_saddle(ca, cb, species, classifier, settings):
     path = np.array([ends[0] + t * (ends[1] - ends[0]) for t in np.linspace(0, 1, settings.images)])
     nudged_elastic_band(path, species, *tables, 1.0, 2000, 1e-3, 0.02)
     top = nudged_elastic_band(path, species, *tables, 1.0, 3000, 1e-4, 0.002)
-    tangent = path[top + 1] - path[top - 1]
-    # trust radii in units of the well width: a short-ranged well (0.057 sigma for (30,50))
-    # needs steps much finer than the single-ended defaults; the fine pair first
-    width = classifier.potential.well_width()
-    for trust, trust_max in ((0.04 * width, 0.18 * width), (0.2 * width, 0.9 * width)):
-        x, u, g, _, status = follow_mode(path[top].copy(), tangent, species, *tables,
-                                         classifier.minimiser.gradient_tol, 3000, trust, trust_max)
-        if status == CONVERGED:
-            return x, u, g
-    return None
+    return saddle_near(path[top], path[top + 1] - path[top - 1], species, classifier)
 
 
 def _double_ended(entry, classifier, settings, index, found, start_ordinal):
@@ -232,8 +286,8 @@ def connect_composition(catalog: Catalog, entry: CompositionEntry, settings: Con
     with Pool(workers) as pool:
         results = list(pool.map(search_from_minimum, tasks, chunksize=1))
     index = MinimaIndex.of((), catalog.settings)
-    found = [ts for _, batch in results for ts in batch if index.add(ts)[1]]
-    starts = per * len(minima)
+    found = [ts for r in results for ts in r[1] if index.add(ts)[1]]
+    starts = per * len(minima)          # the range of start ordinals
     before = len(connected_components(entry, found))
     tried, hits = _double_ended(entry, classifier, settings, index, found, starts)
     # minima outside the catalogue: add them (renumbering the composition), then let every end
@@ -258,7 +312,10 @@ def connect_composition(catalog: Catalog, entry: CompositionEntry, settings: Con
                     hit.energy, None
     parts = connected_components(entry, found)
     last = 0.9 * starts
-    stats = {"minima": len(minima), "starts": starts, "converged": sum(c for c, _ in results),
+    walks = sum(r[2] for r in results)
+    searches = 2 * (2 * entry.n - 3) + settings.perturbations     # per minimum, besides its walks
+    stats = {"minima": len(minima), "starts": searches * len(minima) + walks, "converged": sum(r[0] for r in results),
+             "walks": walks, "walks_to_new_contact": sum(r[3] for r in results),
              "transition_states": len(found), "degenerate": sum(ts.degenerate for ts in found),
              "new_in_last_10_percent_of_starts": sum(ts.first_start >= last for ts in found
                                                      if ts.found_by != "double-ended"),

@@ -7,7 +7,7 @@ from landscape.cli._common import (add_quiet, add_seed, add_selection, add_worke
                                    seed, workers)
 from landscape.settings import ConnectSettings
 
-HEADERS = ["N", "composition", "minima", "starts", "TS", "degenerate", "components", "unconnected",
+HEADERS = ["N", "composition", "minima", "starts", "walks", "TS", "degenerate", "components", "unconnected",
            "new_last_10%", "new_minima"]
 
 
@@ -20,6 +20,9 @@ def add_arguments(p):
                         f"(default {d.perturbations})")
     p.add_argument("--perturbation-size", type=float, default=d.perturbation_size,
                    help=f"std of the perturbation, sigma_LL (default {d.perturbation_size})")
+    p.add_argument("--no-walks", dest="walks", action="store_false",
+                   help="no floppy walks (one per contact of every minimum: the contact broken, the "
+                        "cluster moved along the floppy mode left until another contact forms)")
     add_seed(p, d.seed)
     add_workers(p, scheduler=True)
     add_quiet(p)
@@ -34,12 +37,13 @@ def run(args) -> int:
     catalog = read_catalog(args.catalog)
     entries = select_entries(catalog, args.n, args.composition)
     settings = ConnectSettings(perturbations=args.perturbations, perturbation_size=args.perturbation_size,
-                               seed=seed(args))
+                               walks=args.walks, seed=seed(args))
     start = time.perf_counter()
     with progress_bar(args, len(entries), "composition", "transition states") as tick:
         results = connect(catalog, entries, settings, workers(args), progress=tick)
     update_catalog(args.catalog, merge_transition_states(args.catalog, results), computed=catalog)
-    rows = [[e.n, e.name, r.stats["minima"], r.stats["starts"], r.stats["transition_states"],
+    rows = [[e.n, e.name, r.stats["minima"], r.stats["starts"], r.stats["walks"],
+             r.stats["transition_states"],
              r.stats["degenerate"], r.stats["components"], r.stats["unconnected_clusters"] or "-",
              r.stats["new_in_last_10_percent_of_starts"], r.stats["new_minima"]] for e, r in zip(entries, results)]
     print(format_table(HEADERS, rows))

@@ -65,10 +65,12 @@ def test_every_ts_has_index_one_and_ends_in_catalogued_minima(mono, key):
         assert ts.step_agrees
 
 
-def test_12_6_3s3l_network_is_connected_and_ts_stored_once(networks):
-    catalog, results = networks["12,6"]
+@pytest.mark.parametrize("name", ["12,6", "30,50"])
+def test_3s3l_network_is_connected_and_ts_stored_once(networks, name):
+    catalog, results = networks[name]
     entry = catalog.entries[(3, 3)]
     assert len(connected_components(entry)) == 1
+    assert results[0].stats["components"] == 1 and results[0].stats["unconnected_clusters"] == ""
     assert results[0].stats["converged"] > len(entry.transition_states)       # duplicates were met ...
     assert len(MinimaIndex.of(entry.transition_states, catalog.settings)) == len(entry.transition_states)  # ... once
     barriers = barriers_to_global_minimum(entry)
@@ -78,18 +80,31 @@ def test_12_6_3s3l_network_is_connected_and_ts_stored_once(networks):
     assert steps[0][0] == len(entry.clusters) and steps[-1][0] == 1
 
 
-def test_30_50_components_are_reported_as_they_are(networks):
-    """The short-ranged (30,50) network is not connected by this search (see README): what is
-    left apart must be reported exactly."""
+def test_30_50_transition_states_are_index_one_and_walks_find_them(networks):
+    """The short-ranged (30,50) well puts most saddles on a plateau about one bond energy up,
+    which eigenvector following from the minima rarely reaches: the floppy walks must supply
+    transition states there, and each must pass the same index test."""
     catalog, results = networks["30,50"]
     entry = catalog.entries[(3, 3)]
-    parts = connected_components(entry)
-    assert results[0].stats["components"] == len(parts)
-    listed = {int(i) for i in results[0].stats["unconnected_clusters"].split()}
-    assert listed == set().union(*parts[1:]) and 1 in parts[0]
+    kinds = {ts.found_by for ts in entry.transition_states}
+    assert "floppy-walk" in kinds
+    assert results[0].stats["walks"] > 0 and results[0].stats["walks_to_new_contact"] > 0
     for ts in entry.transition_states:
         neg, zero, _, _ = hessian_index(ts.positions.ravel(), ts.species, catalog.potential, catalog.settings.zero_tol)
         assert (neg, zero) == (1, 3)
+
+
+def test_without_walks_30_50_components_are_reported_as_they_are(catalog_30_50):
+    """Without the walks the (30,50) 3S3L network stays in pieces; what is left apart must be
+    reported exactly."""
+    catalog = copy.deepcopy(catalog_30_50)
+    results = connect(catalog, [catalog.entries[(3, 3)]], ConnectSettings(walks=False, pairs=0), workers=2)
+    entry = catalog.entries[(3, 3)]
+    parts = connected_components(entry)
+    assert results[0].stats["components"] == len(parts) > 1
+    listed = {int(i) for i in results[0].stats["unconnected_clusters"].split()}
+    assert listed == set().union(*parts[1:]) and 1 in parts[0]
+    assert results[0].stats["walks"] == 0
 
 
 def test_results_do_not_depend_on_the_worker_count(catalog_12_6):
