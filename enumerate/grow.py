@@ -21,7 +21,7 @@ from landscape.classify import Relaxer, relax
 from landscape.cluster import Catalog, Cluster, CompositionEntry, empty_stats, index_minima
 from landscape.composition import compositions_of, species_array
 from landscape.errors import InputError
-from landscape.minima_index import MinimaIndex
+from landscape.minima_index import MinimaIndex, fingerprint_of_minimum
 from landscape.parallel import Pool
 from landscape.potential import Potential
 from landscape.settings import GrowthSettings
@@ -39,7 +39,8 @@ class GrowTask:
 
 
 def grow_from_parent(task: GrowTask):
-    """Worker: (rejection counts, MS clusters found) for one parent and one added species."""
+    """Worker: (rejection counts, [(MS cluster, how many candidates reached it), ...] in order of
+    first arrival) for one parent and one added species."""
     positions, species, potential, settings = task.positions, task.species, task.potential, task.settings
     r_min = potential.r_min
     counts = empty_stats()
@@ -59,7 +60,15 @@ def grow_from_parent(task: GrowTask):
             counts[verdict] += 1
         else:
             found.append(cluster)
-    return counts, found
+    # the Relaxer answers a minimum met again with the same Cluster object: send each once with its
+    # count, and its fingerprint, so that the parent's merge (one process for all workers) does
+    # the least work
+    reached: dict[int, list] = {}
+    for cluster in found:
+        reached.setdefault(id(cluster), [cluster, 0])[1] += 1
+    for cluster, _ in reached.values():
+        fingerprint_of_minimum(cluster)
+    return counts, [(c, k) for c, k in reached.values()]
 
 
 # ---------------------------------------------------------------- bookkeeping
@@ -71,15 +80,17 @@ class _Merger:
         self.index = MinimaIndex.of((), settings)
         self.counts = {"duplicate": 0, "new": 0, "variant": 0, "ambiguous": 0}
 
-    def add(self, cluster: Cluster, parent_ref: str):
+    def add(self, cluster: Cluster, parent_ref: str, times: int = 1):
+        """Add a cluster reached `times` times from one parent (the same as adding it that often)."""
         had_label = self.index.has_label(cluster.certificate)
         k, added = self.index.add(cluster)
         if not added:
             other = self.index.items[k]
             if parent_ref not in other.parents:
                 other.parents.append(parent_ref)
-            self.counts["duplicate"] += 1
+            self.counts["duplicate"] += times
             return
+        self.counts["duplicate"] += times - 1
         cluster.parents = [parent_ref]
         self.counts["variant" if had_label else "new"] += 1
         self.counts["ambiguous"] += int(cluster.ambiguous)
@@ -154,13 +165,22 @@ def grow(potential: Potential, nmax: int = 7, compositions: list[tuple[int, int]
     try:
         with Pool(workers) as pool:
             for n in range(2, nmax + 1):
+                # every composition of this size in one map (they grow from size n - 1 only): the
+                # workers never wait at the end of a composition; results arrive in task order,
+                # so each composition is merged, and checkpointed, once its last task is in
+                todo = [k for k in plan[n] if k not in reused] if n > 2 else []
+                plans = [_composition_tasks(catalog, n_s, n_l, potential, settings) for n_s, n_l in todo]
+                results = pool.map(grow_from_parent, [t for tasks, _ in plans for t in tasks])
+                grown = dict(zip(todo, plans))
                 for n_s, n_l in plan[n]:
                     if (n_s, n_l) in reused:
                         catalog.entries[(n_s, n_l)] = reused[(n_s, n_l)]
                     elif n == 2:
                         catalog.entries[(n_s, n_l)] = dimer(n_s, n_l, potential, settings)
                     else:
-                        catalog.entries[(n_s, n_l)] = _grow_composition(catalog, n_s, n_l, potential, settings, pool)
+                        tasks, refs = grown[(n_s, n_l)]
+                        catalog.entries[(n_s, n_l)] = _merge_composition(
+                            n_s, n_l, refs, [next(results) for _ in tasks], settings)
                     if checkpoint is not None and (n_s, n_l) not in reused:
                         checkpoint(catalog)
                     if bar is not None:
@@ -176,8 +196,10 @@ def grow(potential: Potential, nmax: int = 7, compositions: list[tuple[int, int]
     return catalog
 
 
-def _grow_composition(catalog: Catalog, n_s: int, n_l: int, potential: Potential,
-                      settings: GrowthSettings, pool: Pool) -> CompositionEntry:
+def _composition_tasks(catalog: Catalog, n_s: int, n_l: int, potential: Potential,
+                       settings: GrowthSettings) -> tuple[list[GrowTask], list[str]]:
+    """The growth tasks of one composition (every minimum of each parent composition, with the
+    species it lacks) and the parents' references, in order."""
     tasks, refs = [], []
     for parent_key, new_species in (((n_s - 1, n_l), 0), ((n_s, n_l - 1), 1)):
         parent = catalog.entries.get(parent_key)
@@ -186,12 +208,18 @@ def _grow_composition(catalog: Catalog, n_s: int, n_l: int, potential: Potential
         for p in parent.all_minima():
             tasks.append(GrowTask(p.positions, p.species, new_species, potential, settings))
             refs.append(p.ref)
+    return tasks, refs
+
+
+def _merge_composition(n_s: int, n_l: int, refs: list[str], results: list, settings: GrowthSettings
+                       ) -> CompositionEntry:
+    """The composition's entry from its tasks' results, merged in task order."""
     stats = empty_stats()
     merger = _Merger(settings)
-    for ref, (counts, found) in zip(refs, pool.map(grow_from_parent, tasks)):
+    for ref, (counts, found) in zip(refs, results):
         for k, v in counts.items():
             stats[k] += v
-        for cluster in found:
-            merger.add(cluster, ref)
+        for cluster, times in found:
+            merger.add(cluster, ref, times)
     stats.update(merger.counts)
     return merger.entry(n_s, n_l, stats)

@@ -22,6 +22,15 @@ def fingerprint(positions: np.ndarray, species: np.ndarray) -> np.ndarray:
                           np.asarray(species, dtype=np.int64))
 
 
+def fingerprint_of_minimum(minimum) -> np.ndarray:
+    """fingerprint(minimum.positions, minimum.species), kept on the object after the first call
+    (a worker computes it, and it travels with the minimum)."""
+    fp = minimum.__dict__.get("_fingerprint")
+    if fp is None:
+        fp = minimum.__dict__["_fingerprint"] = fingerprint(minimum.positions, minimum.species)
+    return fp
+
+
 def same_minimum(energy_a: float, fingerprint_a: np.ndarray, energy_b: float, fingerprint_b: np.ndarray,
                  energy_tol: float, geometry_tol: float) -> bool:
     """Two minima with one certificate are the same minimum iff their energies agree
@@ -83,7 +92,7 @@ class MinimaIndex:
 
     def add(self, minimum) -> tuple[int, bool]:
         """Add a minimum unless the same one is here.  Returns (position, added)."""
-        fp = fingerprint(minimum.positions, minimum.species)
+        fp = fingerprint_of_minimum(minimum)
         k = self.find_fingerprint(minimum.certificate, minimum.energy, fp)
         if k >= 0:
             return k, False

@@ -271,20 +271,25 @@ def _double_ended(entry, classifier, settings, index, found, start_ordinal):
     return tried, hits
 
 
-def connect_composition(catalog: Catalog, entry: CompositionEntry, settings: ConnectSettings,
-                        workers: int = 1) -> ConnectResult:
-    """Search every TS of one composition; MS minima missing from the catalogue are added to it
-    (renumbering the composition) and every end refers to the final numbering.  settings'
-    lengths are for the (12,6) well and are scaled to this potential's (ConnectSettings.for_well)."""
+def search_tasks(catalog: Catalog, entry: CompositionEntry, settings: ConnectSettings) -> list[SearchTask]:
+    """The single-ended searches of one composition, one task per minimum (lengths scaled to the well)."""
     settings = settings.for_well(catalog.potential.well_width())
     classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings)
     minima = entry.all_minima()
+    per = searches_per_minimum(entry.n, settings)
+    return [SearchTask(classifier, settings, c.positions, c.species, k, len(minima), k * per)
+            for k, c in enumerate(minima)]
+
+
+def finish_composition(catalog: Catalog, entry: CompositionEntry, settings: ConnectSettings,
+                       tasks: list[SearchTask], results: list) -> ConnectResult:
+    """From the single-ended searches' results (in task order): deduplicate, the double-ended
+    stage, minima missing from the catalogue added, every end in the final numbering."""
+    settings = settings.for_well(catalog.potential.well_width())
+    classifier = tasks[0].classifier if tasks else Classifier.for_entry(entry, catalog.potential, catalog.settings)
+    minima = entry.all_minima()
     searched = [c.certificate for c in minima]
     per = searches_per_minimum(entry.n, settings)
-    tasks = [SearchTask(classifier, settings, c.positions, c.species, k, len(minima), k * per)
-             for k, c in enumerate(minima)]
-    with Pool(workers) as pool:
-        results = list(pool.map(search_from_minimum, tasks, chunksize=1))
     index = MinimaIndex.of((), catalog.settings)
     found = [ts for r in results for ts in r[1] if index.add(ts)[1]]
     starts = per * len(minima)          # the range of start ordinals
@@ -338,15 +343,24 @@ def _lookup(minima, end: End):
 
 def connect(catalog: Catalog, entries: list[CompositionEntry], settings: ConnectSettings, workers: int = 1,
             progress=None) -> list[ConnectResult]:
-    """connect_composition for each entry, storing its TS and statistics on the entry."""
+    """Search every TS of each entry (all entries' single-ended searches in one map) and store
+    them and the search's statistics on the entry.  MS minima missing from the catalogue are
+    added to it (renumbering the composition) and every end refers to the final numbering.
+    settings' lengths are for the (12,6) well and are scaled to this potential's
+    (ConnectSettings.for_well)."""
     out = []
-    for entry in entries:
-        result = connect_composition(catalog, entry, settings, workers)
-        used = settings.for_well(catalog.potential.well_width())     # what the search ran with
-        result.stats = {**{f"settings_{k}": v for k, v in used.as_dict().items()}, **result.stats}
-        entry.transition_states = result.transition_states
-        entry.connect = result.stats
-        out.append(result)
-        if progress is not None:
-            progress(1)
+    plans = [search_tasks(catalog, entry, settings) for entry in entries]
+    used = settings.for_well(catalog.potential.well_width())     # what the search runs with
+    with Pool(workers) as pool:
+        # one map for every composition (the workers never wait at the end of one); results come
+        # in task order, so each composition is finished as soon as its last search is in
+        results = pool.map(search_from_minimum, [t for tasks in plans for t in tasks], chunksize=1)
+        for entry, tasks in zip(entries, plans):
+            result = finish_composition(catalog, entry, settings, tasks, [next(results) for _ in tasks])
+            result.stats = {**{f"settings_{k}": v for k, v in used.as_dict().items()}, **result.stats}
+            entry.transition_states = result.transition_states
+            entry.connect = result.stats
+            out.append(result)
+            if progress is not None:
+                progress(1)
     return out
