@@ -149,10 +149,11 @@ def saddle_near(x: np.ndarray, tangent: np.ndarray, species: np.ndarray, classif
 
 
 def floppy_walk_saddles(x: np.ndarray, species: np.ndarray, classifier: Classifier, settings: ConnectSettings,
-                        first_start: int) -> tuple[int, int, list]:
+                        first_start: int) -> tuple[int, int, int, list]:
     """One floppy walk per contact of the minimum x (2N,), in pair order, and a saddle search
     from the highest point of each walk that ends in a new contact.
-    Returns (walks, walks ending in a new contact, [TransitionState, ...])."""
+    Returns (walks, walks ending in a new contact, of those the ones that gave no TS from a flat
+    highest point (a fourth zero Hessian mode there: a plateau, see docs), [TransitionState, ...])."""
     from landscape.contacts import contact_pairs
     from landscape.energy import energy
     from landscape.floppy import NEW_CONTACT, floppy_walk
@@ -160,7 +161,7 @@ def floppy_walk_saddles(x: np.ndarray, species: np.ndarray, classifier: Classifi
     N = species.shape[0]
     contacts = contact_pairs(contact_matrix(x.reshape(N, 2), species, potential)).astype(np.int64)
     overlap = 0.95 * potential.sigma
-    walks = to_contact = 0
+    walks = to_contact = plateaus = 0
     found = []
     for c, (i, j) in enumerate(contacts):
         walks += 1
@@ -174,17 +175,20 @@ def floppy_walk_saddles(x: np.ndarray, species: np.ndarray, classifier: Classifi
         # a walk's highest point is next to its saddle: eigenvector following converges there in
         # under ten steps (4-7 for (30,50) 3S3L) or, in most other cases, not in thousands
         saddle = saddle_near(path[top], path[top + 1] - path[top - 1], species, classifier, WALK_SEARCH_ITERATIONS)
+        ts = None
         if saddle is not None:
             ts = judge_and_connect(*saddle, species, classifier, settings, "floppy-walk",
                                    first_start + i * N + j - (i + 1) * (i + 2) // 2)
             if ts is not None:
                 found.append(ts)
-    return walks, to_contact, found
+        if ts is None and hessian_index(path[top], species, potential, classifier.minimiser.zero_tol)[1] > 3:
+            plateaus += 1
+    return walks, to_contact, plateaus, found
 
 
-def search_from_minimum(task: SearchTask) -> tuple[int, list, int, int]:
-    """(searches converged, [TransitionState, ...], walks, walks ending in a new contact) from
-    one minimum, in start order."""
+def search_from_minimum(task: SearchTask) -> tuple[int, list, int, int, int]:
+    """(searches converged, [TransitionState, ...], walks, walks ending in a new contact, walks
+    ending on a plateau) from one minimum, in start order (floppy_walk_saddles)."""
     s, species, potential = task.settings, task.species, task.classifier.potential
     x = task.positions.ravel().copy()
     values, vectors = projected_modes(x, species, *potential.tables())
@@ -207,12 +211,12 @@ def search_from_minimum(task: SearchTask) -> tuple[int, list, int, int]:
             ts = judge_and_connect(xs[k], us[k], gs[k], species, task.classifier, s, kinds[k], task.first_start + k)
             if ts is not None:
                 found.append(ts)
-    walks = to_contact = 0
+    walks = to_contact = plateaus = 0
     if s.walks:
-        walks, to_contact, by_walks = floppy_walk_saddles(x, species, task.classifier, s,
-                                                          task.first_start + len(starts))
+        walks, to_contact, plateaus, by_walks = floppy_walk_saddles(x, species, task.classifier, s,
+                                                                    task.first_start + len(starts))
         found += by_walks
-    return int(np.count_nonzero(status == CONVERGED)), found, walks, to_contact
+    return int(np.count_nonzero(status == CONVERGED)), found, walks, to_contact, plateaus
 
 
 @dataclass
@@ -321,6 +325,7 @@ def finish_composition(catalog: Catalog, entry: CompositionEntry, settings: Conn
     searches = 2 * (2 * entry.n - 3) + settings.perturbations     # per minimum, besides its walks
     stats = {"minima": len(minima), "starts": searches * len(minima) + walks, "converged": sum(r[0] for r in results),
              "walks": walks, "walks_to_new_contact": sum(r[3] for r in results),
+             "walks_on_plateaus": sum(r[4] for r in results),
              "transition_states": len(found), "degenerate": sum(ts.degenerate for ts in found),
              "new_in_last_10_percent_of_starts": sum(ts.first_start >= last for ts in found
                                                      if ts.found_by != "double-ended"),

@@ -7,7 +7,7 @@ from landscape.cli._common import (add_quiet, add_seed, add_selection, add_worke
                                    seed, workers)
 from landscape.settings import ConnectSettings
 
-HEADERS = ["N", "composition", "minima", "starts", "walks", "TS", "degenerate", "components", "unconnected",
+HEADERS = ["N", "composition", "minima", "starts", "walks", "plateaus", "TS", "degenerate", "components", "unconnected",
            "new_last_10%", "new_minima"]
 
 
@@ -43,7 +43,7 @@ def run(args) -> int:
         results = connect(catalog, entries, settings, workers(args), progress=tick)
     update_catalog(args.catalog, merge_transition_states(args.catalog, results), computed=catalog)
     rows = [[e.n, e.name, r.stats["minima"], r.stats["starts"], r.stats["walks"],
-             r.stats["transition_states"],
+             r.stats["walks_on_plateaus"], r.stats["transition_states"],
              r.stats["degenerate"], r.stats["components"], r.stats["unconnected_clusters"] or "-",
              r.stats["new_in_last_10_percent_of_starts"], r.stats["new_minima"]] for e, r in zip(entries, results)]
     print(format_table(HEADERS, rows))
@@ -51,6 +51,7 @@ def run(args) -> int:
     elapsed = time.perf_counter() - start
     print(f"\n{sum(len(r.transition_states) for r in results)} transition states in {len(entries)} compositions; "
           f"{searches} saddle searches in {elapsed:.1f} s ({searches / elapsed:.0f} per second); "
+          "plateaus = floppy walks whose highest point is flat (a fourth zero mode) and gave no TS; "
           "new_last_10% = distinct TS first found by the last 10 % of the single-ended starts; "
           "unconnected = clusters outside the global minimum's component")
     return 0

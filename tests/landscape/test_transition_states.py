@@ -94,6 +94,16 @@ def test_30_50_transition_states_are_index_one_and_walks_find_them(networks):
         assert (neg, zero) == (1, 3)
 
 
+def test_plateaus_are_counted_where_the_well_is_short(networks):
+    """A walk's highest point is flat (a fourth zero mode) only where the well is too short to
+    reach across the broken contact: many for (30,50), none for (12,6)."""
+    short = [r.stats["walks_on_plateaus"] for r in networks["30,50"][1]]
+    long = [r.stats["walks_on_plateaus"] for r in networks["12,6"][1]]
+    assert sum(short) > 0 and sum(long) == 0
+    for r in networks["30,50"][1] + networks["12,6"][1]:
+        assert 0 <= r.stats["walks_on_plateaus"] <= r.stats["walks_to_new_contact"] <= r.stats["walks"]
+
+
 def test_without_walks_30_50_components_are_reported_as_they_are(catalog_30_50):
     """Without the walks the (30,50) 3S3L network stays in pieces; what is left apart must be
     reported exactly."""
