@@ -163,9 +163,11 @@ def _alive(pid):
 
 
 def _start_parallel_build(path):
-    """A 2-worker build that extends the file to N = 7: workers appear at N = 3."""
-    p = subprocess.Popen([sys.executable, "-m", "landscape.cli", "build", "--nmax", "7", "--workers", "2",
-                          "--out", path, "--quiet"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    """A 2-worker build that extends the file to N = 8 (growth only: several seconds, so that it is
+    still growing when the test's signal arrives even on a loaded machine: to N = 7, in one full-suite
+    run, it had reached its final write before the signal): workers appear with the first size grown."""
+    p = subprocess.Popen([sys.executable, "-m", "landscape.cli", "build", "--nmax", "8", "--no-complete",
+                          "--workers", "2", "--out", path, "--quiet"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True)
     deadline = time.time() + 60
     while time.time() < deadline and len(_children(p.pid)) < 2:
