@@ -34,7 +34,7 @@ from landscape.cluster import Catalog, CompositionEntry, add_minima
 from landscape.composition import species_array
 from landscape.errors import InputError
 from landscape.minima_index import MinimaIndex
-from landscape.parallel import Pool, map_tasks
+from landscape.parallel import Pool
 from landscape.sampling import quench_blocks, quench_outcomes
 from landscape.settings import HoppingSettings, QuenchSettings, SurveySettings
 
@@ -158,15 +158,6 @@ def plan_check(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettin
     return CheckPlan(entry, hopping, quenches, quench, chains, blocks)
 
 
-def check_composition(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettings,
-                      workers: int = 1, quenches: int = 0, quench: QuenchSettings = QuenchSettings()
-                      ) -> CompositionCheck:
-    """Basin hopping (and `quenches` random quenches, seed hopping.seed) on one composition; adds
-    the new minima and appends the check's record to the entry's completeness history."""
-    plan = plan_check(catalog, entry, hopping, quenches, quench)
-    return finish_check(catalog, plan, map_tasks(run_search, plan.tasks, workers))
-
-
 def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> CompositionCheck:
     """Merge the results of a plan's tasks (in task order), add what they found that is not
     catalogued, and append the check's record to the entry's completeness history."""
@@ -239,8 +230,10 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
 def run_completeness(catalog: Catalog, entries: list[CompositionEntry], hopping: HoppingSettings,
                      workers: int = 1, progress: bool = False, survey: SurveySettings = SurveySettings(),
                      after_each=None) -> list[CompositionCheck]:
-    """The check of each entry (as check_composition), merged in order, each with the budget `survey` gives it
-    (hopping.steps is replaced by survey.steps_for; quenches by survey.quenches_for).
+    """Basin hopping and random quenches on each entry (every composition's searches in one map),
+    each with the budget `survey` gives it (hopping.steps is replaced by survey.steps_for; quenches
+    by survey.quenches_for); each composition's new minima are added and its record appended to
+    its completeness history, in order.
     after_each(check) is called with each composition's check as it ends (a build's checkpoint)."""
     bar = None
     if progress:
@@ -254,13 +247,10 @@ def run_completeness(catalog: Catalog, entries: list[CompositionEntry], hopping:
         quench = QuenchSettings(packing=survey.packing, pull=hopping.pull)
         plans.append(plan_check(catalog, entry, chains, survey.quenches_for(minima), quench))
     try:
-        # one map for every composition: the workers never wait at the end of a composition
-        # (nor a Dask cluster for a round trip); results arrive in task order, so each
-        # composition is merged, and checkpointed, as soon as its last task is in
         with Pool(workers) as pool:
-            results = pool.map(run_search, [t for plan in plans for t in plan.tasks], chunksize=1)
-            for plan in plans:
-                records.append(finish_check(catalog, plan, [next(results) for _ in plan.tasks]))
+            groups = pool.map_groups(run_search, [plan.tasks for plan in plans], chunksize=1)
+            for plan, results in zip(plans, groups):
+                records.append(finish_check(catalog, plan, results))
                 if after_each is not None:
                     after_each(records[-1])
                 if bar is not None:

@@ -165,22 +165,19 @@ def grow(potential: Potential, nmax: int = 7, compositions: list[tuple[int, int]
     try:
         with Pool(workers) as pool:
             for n in range(2, nmax + 1):
-                # every composition of this size in one map (they grow from size n - 1 only): the
-                # workers never wait at the end of a composition; results arrive in task order,
-                # so each composition is merged, and checkpointed, once its last task is in
+                # every composition of this size in one map: they grow from size n - 1 only
                 todo = [k for k in plan[n] if k not in reused] if n > 2 else []
                 plans = [_composition_tasks(catalog, n_s, n_l, potential, settings) for n_s, n_l in todo]
-                results = pool.map(grow_from_parent, [t for tasks, _ in plans for t in tasks])
-                grown = dict(zip(todo, plans))
+                groups = pool.map_groups(grow_from_parent, [tasks for tasks, _ in plans])
+                refs = dict(zip(todo, (refs for _, refs in plans)))
                 for n_s, n_l in plan[n]:
                     if (n_s, n_l) in reused:
                         catalog.entries[(n_s, n_l)] = reused[(n_s, n_l)]
                     elif n == 2:
                         catalog.entries[(n_s, n_l)] = dimer(n_s, n_l, potential, settings)
                     else:
-                        tasks, refs = grown[(n_s, n_l)]
-                        catalog.entries[(n_s, n_l)] = _merge_composition(
-                            n_s, n_l, refs, [next(results) for _ in tasks], settings)
+                        catalog.entries[(n_s, n_l)] = _merge_composition(n_s, n_l, refs[(n_s, n_l)], next(groups),
+                                                                         settings)
                     if checkpoint is not None and (n_s, n_l) not in reused:
                         checkpoint(catalog)
                     if bar is not None:

@@ -163,15 +163,22 @@ def _write_transition_states(group: h5py.Group, entry) -> None:
 
 def _read_transition_states(group: h5py.Group):
     d = {k: obj[()] for k, obj in group.items() if isinstance(obj, h5py.Dataset)}
+    # each column converted once (as in _read_minima), then split into transition states
+    positions, species = d["positions"].astype(float), d["species"].astype(np.int64)
+    eigenvalues = d["hessian_eigenvalues"].astype(float)
+    energy, gradient_max = d["energy"].tolist(), d["gradient_max"].tolist()
+    step_agrees, first_start = d["step_agrees"].tolist(), d["first_start"].tolist()
+    texts = {name: [_text(v) for v in d[name]] for name in ("certificate", "broken", "made", "found_by",
+                                                            "end0_kind", "end1_kind")}
+    sides = [list(zip(texts[f"end{s}_kind"], d[f"end{s}_index"].tolist(), d[f"end{s}_variant"].tolist(),
+                      d[f"end{s}_energy"].tolist())) for s in (0, 1)]
     out = []
-    for k in range(d["energy"].shape[0]):
-        ends = tuple(End(_text(d[f"end{s}_kind"][k]), int(d[f"end{s}_index"][k]), int(d[f"end{s}_variant"][k]),
-                         float(d[f"end{s}_energy"][k])) for s in (0, 1))
-        out.append(TransitionState(d["positions"][k].astype(float), d["species"][k].astype(np.int64),
-                                   float(d["energy"][k]), _text(d["certificate"][k]),
-                                   d["hessian_eigenvalues"][k].astype(float), float(d["gradient_max"][k]), ends,
-                                   parse_contact_names(_text(d["broken"][k])), parse_contact_names(_text(d["made"][k])),
-                                   _text(d["found_by"][k]), bool(d["step_agrees"][k]), int(d["first_start"][k])))
+    for k in range(len(energy)):
+        ends = tuple(End(*side[k]) for side in sides)
+        out.append(TransitionState(positions[k], species[k], energy[k], texts["certificate"][k], eigenvalues[k],
+                                   gradient_max[k], ends, parse_contact_names(texts["broken"][k]),
+                                   parse_contact_names(texts["made"][k]), texts["found_by"][k],
+                                   bool(step_agrees[k]), first_start[k]))
     connect = {k[len("connect_"):]: _plain(v) for k, v in group.attrs.items() if k.startswith("connect_")}
     return out, connect
 

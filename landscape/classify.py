@@ -114,12 +114,11 @@ class Classifier:
 
     def __getstate__(self) -> dict:
         # a task sent to a worker carries its classifier: pickle the look-up, not the clusters
-        state = dict(self.__dict__)
-        if "_lean" not in state:
-            self.__dict__["_lean"] = self.index.lean()
-        state["index"] = self.__dict__["_lean"]
-        state.pop("_lean", None)
-        return state
+        # (made once per classifier: each of a composition's tasks carries the same one)
+        lean = self.__dict__.get("_lean")
+        if lean is None:
+            lean = self.__dict__["_lean"] = self.index.lean()
+        return {**{k: v for k, v in self.__dict__.items() if k != "_lean"}, "index": lean}
 
     @classmethod
     def for_entry(cls, entry: CompositionEntry, potential: Potential, settings: GrowthSettings) -> "Classifier":

@@ -112,15 +112,16 @@ def floppy_walk(x0, species, contact, overlap, i, j, pairs, step, max_steps):
             x = x - np.linalg.lstsq(R, residual)[0]
         previous = v
         path[k + 1] = x
+        overlapping = touching = False     # one pass over the pairs; an overlap ends the walk first
         for a in range(N):
             for b in range(a + 1, N):
                 r = np.sqrt((x[2 * a] - x[2 * b]) ** 2 + (x[2 * a + 1] - x[2 * b + 1]) ** 2)
                 if r < overlap[species[a], species[b]]:
-                    return path[:k + 2].copy(), OVERLAP
-        for a in range(N):
-            for b in range(a + 1, N):
-                if not kept[a, b]:
-                    r = np.sqrt((x[2 * a] - x[2 * b]) ** 2 + (x[2 * a + 1] - x[2 * b + 1]) ** 2)
-                    if r < contact[species[a], species[b]]:
-                        return path[:k + 2].copy(), NEW_CONTACT
+                    overlapping = True
+                elif not kept[a, b] and r < contact[species[a], species[b]]:
+                    touching = True
+        if overlapping:
+            return path[:k + 2].copy(), OVERLAP
+        if touching:
+            return path[:k + 2].copy(), NEW_CONTACT
     return path, TOO_LONG

@@ -116,6 +116,13 @@ class Pool:
             chunksize = max(1, len(tasks) // 32)
         return self._pool().map(fn, tasks, chunksize=chunksize)
 
+    def map_groups(self, fn: Callable, groups: Sequence[Sequence], chunksize: int | None = None) -> Iterator[list]:
+        """fn over the tasks of every group in one map (no worker waits at the end of a group, nor a
+        Dask cluster for a round trip per group): yields each group's results, in task order, as
+        soon as its last task is in, so each group can be merged (and checkpointed) then."""
+        results = self.map(fn, [t for group in groups for t in group], chunksize)
+        return ([next(results) for _ in group] for group in groups)
+
     def _dask_map(self, fn: Callable, tasks: list) -> Iterator:
         if self._client is None:
             try:

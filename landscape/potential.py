@@ -40,6 +40,12 @@ def mixing_energy(mixing: str, sigma_i: float, sigma_j: float, sigma_L: float = 
     raise InputError(f"unknown mixing rule {mixing!r} (choose from {', '.join(MIXING_RULES)})")
 
 
+def well_width(m: float, n: float) -> float:
+    """Delta(m, n) in units of sigma_ij: from V = 0 to the inflection point of the (m, n) law."""
+    m, n = float(m), float(n)
+    return 2.0 ** (1.0 / 6.0) * (((m + 1.0) / (n + 1.0)) ** (1.0 / (m - n)) - (n / m) ** (1.0 / (m - n)))
+
+
 @dataclass(frozen=True)
 class Potential:
     """One (m, n) potential with its mixing rule, size ratio and cutoff.
@@ -103,8 +109,7 @@ class Potential:
 
     def well_width(self) -> float:
         """Delta(m, n) in units of sigma_ij: from V = 0 to the inflection point."""
-        m, n = self.m, self.n
-        return 2.0 ** (1.0 / 6.0) * (((m + 1.0) / (n + 1.0)) ** (1.0 / (m - n)) - (n / m) ** (1.0 / (m - n)))
+        return well_width(self.m, self.n)
 
     def stiffest_curvature(self) -> float:
         """max over species pairs of V''(r_m) = eps_ij m n / r_m,ij^2 (eps_LL / sigma_LL^2)."""

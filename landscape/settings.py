@@ -24,6 +24,7 @@ import math
 from dataclasses import asdict, dataclass, fields
 
 from landscape.errors import InputError
+from landscape.potential import well_width
 
 SEED_MAX = 2**63 - 1       # seeds are stored as HDF5 int64 attributes
 
@@ -265,7 +266,7 @@ class ConnectSettings(_Settings):
     # The lengths above are for the (12,6) well (0.2445 sigma_LL from V = 0 to the inflection);
     # for_well scales them, and the iteration budget inversely, to the potential's well, since a
     # step that suits (12,6) breaks a (30,50) contact (0.057 sigma_LL) outright.
-    REFERENCE_WELL = 0.24445506025980787
+    REFERENCE_WELL = well_width(12, 6)
     LENGTHS = ("perturbation_size", "push", "trust", "trust_max", "descent_step", "check_step",
                "descent_max_step", "walk_step")
 

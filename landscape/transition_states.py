@@ -186,9 +186,19 @@ def floppy_walk_saddles(x: np.ndarray, species: np.ndarray, classifier: Classifi
     return walks, to_contact, plateaus, found
 
 
-def search_from_minimum(task: SearchTask) -> tuple[int, list, int, int, int]:
-    """(searches converged, [TransitionState, ...], walks, walks ending in a new contact, walks
-    ending on a plateau) from one minimum, in start order (floppy_walk_saddles)."""
+@dataclass
+class SearchResult:
+    """What the single-ended searches from one minimum found (transition_states in start order)."""
+
+    converged: int                 # mode and perturbation searches that converged
+    transition_states: list
+    walks: int = 0
+    walks_to_new_contact: int = 0
+    walks_on_plateaus: int = 0
+
+
+def search_from_minimum(task: SearchTask) -> SearchResult:
+    """Every single-ended search from one minimum (floppy_walk_saddles for the walks)."""
     s, species, potential = task.settings, task.species, task.classifier.potential
     x = task.positions.ravel().copy()
     values, vectors = projected_modes(x, species, *potential.tables())
@@ -216,7 +226,7 @@ def search_from_minimum(task: SearchTask) -> tuple[int, list, int, int, int]:
         walks, to_contact, plateaus, by_walks = floppy_walk_saddles(x, species, task.classifier, s,
                                                                     task.first_start + len(starts))
         found += by_walks
-    return int(np.count_nonzero(status == CONVERGED)), found, walks, to_contact, plateaus
+    return SearchResult(int(np.count_nonzero(status == CONVERGED)), found, walks, to_contact, plateaus)
 
 
 @dataclass
@@ -276,8 +286,8 @@ def _double_ended(entry, classifier, settings, index, found, start_ordinal):
 
 
 def search_tasks(catalog: Catalog, entry: CompositionEntry, settings: ConnectSettings) -> list[SearchTask]:
-    """The single-ended searches of one composition, one task per minimum (lengths scaled to the well)."""
-    settings = settings.for_well(catalog.potential.well_width())
+    """The single-ended searches of one composition, one task per minimum; settings already
+    scaled to the potential's well (ConnectSettings.for_well)."""
     classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings)
     minima = entry.all_minima()
     per = searches_per_minimum(entry.n, settings)
@@ -288,14 +298,14 @@ def search_tasks(catalog: Catalog, entry: CompositionEntry, settings: ConnectSet
 def finish_composition(catalog: Catalog, entry: CompositionEntry, settings: ConnectSettings,
                        tasks: list[SearchTask], results: list) -> ConnectResult:
     """From the single-ended searches' results (in task order): deduplicate, the double-ended
-    stage, minima missing from the catalogue added, every end in the final numbering."""
-    settings = settings.for_well(catalog.potential.well_width())
+    stage, minima missing from the catalogue added, every end in the final numbering.  settings:
+    those the searches ran with (scaled to the well)."""
     classifier = tasks[0].classifier if tasks else Classifier.for_entry(entry, catalog.potential, catalog.settings)
     minima = entry.all_minima()
     searched = [c.certificate for c in minima]
     per = searches_per_minimum(entry.n, settings)
     index = MinimaIndex.of((), catalog.settings)
-    found = [ts for r in results for ts in r[1] if index.add(ts)[1]]
+    found = [ts for r in results for ts in r.transition_states if index.add(ts)[1]]
     starts = per * len(minima)          # the range of start ordinals
     before = len(connected_components(entry, found))
     tried, hits = _double_ended(entry, classifier, settings, index, found, starts)
@@ -321,11 +331,11 @@ def finish_composition(catalog: Catalog, entry: CompositionEntry, settings: Conn
                     hit.energy, None
     parts = connected_components(entry, found)
     last = 0.9 * starts
-    walks = sum(r[2] for r in results)
+    walks = sum(r.walks for r in results)
     searches = 2 * (2 * entry.n - 3) + settings.perturbations     # per minimum, besides its walks
-    stats = {"minima": len(minima), "starts": searches * len(minima) + walks, "converged": sum(r[0] for r in results),
-             "walks": walks, "walks_to_new_contact": sum(r[3] for r in results),
-             "walks_on_plateaus": sum(r[4] for r in results),
+    stats = {"minima": len(minima), "starts": searches * len(minima) + walks, "converged": sum(r.converged for r in results),
+             "walks": walks, "walks_to_new_contact": sum(r.walks_to_new_contact for r in results),
+             "walks_on_plateaus": sum(r.walks_on_plateaus for r in results),
              "transition_states": len(found), "degenerate": sum(ts.degenerate for ts in found),
              "new_in_last_10_percent_of_starts": sum(ts.first_start >= last for ts in found
                                                      if ts.found_by != "double-ended"),
@@ -354,14 +364,12 @@ def connect(catalog: Catalog, entries: list[CompositionEntry], settings: Connect
     settings' lengths are for the (12,6) well and are scaled to this potential's
     (ConnectSettings.for_well)."""
     out = []
-    plans = [search_tasks(catalog, entry, settings) for entry in entries]
     used = settings.for_well(catalog.potential.well_width())     # what the search runs with
+    plans = [search_tasks(catalog, entry, used) for entry in entries]
     with Pool(workers) as pool:
-        # one map for every composition (the workers never wait at the end of one); results come
-        # in task order, so each composition is finished as soon as its last search is in
-        results = pool.map(search_from_minimum, [t for tasks in plans for t in tasks], chunksize=1)
-        for entry, tasks in zip(entries, plans):
-            result = finish_composition(catalog, entry, settings, tasks, [next(results) for _ in tasks])
+        groups = pool.map_groups(search_from_minimum, plans, chunksize=1)
+        for entry, tasks, results in zip(entries, plans, groups):
+            result = finish_composition(catalog, entry, used, tasks, results)
             result.stats = {**{f"settings_{k}": v for k, v in used.as_dict().items()}, **result.stats}
             entry.transition_states = result.transition_states
             entry.connect = result.stats
