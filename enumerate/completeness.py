@@ -248,7 +248,7 @@ def run_completeness(catalog: Catalog, entries: list[CompositionEntry], hopping:
         plans.append(plan_check(catalog, entry, chains, survey.quenches_for(minima), quench))
     try:
         with Pool(workers) as pool:
-            groups = pool.map_groups(run_search, [plan.tasks for plan in plans], chunksize=1)
+            groups = pool.map_groups(run_search, [plan.tasks for plan in plans], chunksize=None)
             for plan, results in zip(plans, groups):
                 records.append(finish_check(catalog, plan, results))
                 if after_each is not None:

@@ -17,10 +17,15 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from landscape.classify import FRAGMENTED, KNOWN, UNSTABLE, Classifier
 from landscape.cluster import CompositionEntry
+from landscape.graph_keys import fingerprint_of, graph_key, pair_distances
+from landscape import known_minima
+from landscape.known_minima import look_up
 from landscape.minima_index import MinimaIndex
+from landscape.minimize import quench
 from landscape.parallel import Pool
 from landscape.potential import Potential
 from landscape.settings import GrowthSettings, HoppingSettings
@@ -48,27 +53,81 @@ class ChainResult:
     fragmented: int = 0
 
 
+@njit(cache=True)
+def hop_until_miss(x, u, current, step, rng, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull,
+                   step_size, temperature, swap_probability, r_contact, slot_of, slot_keys, slot_cert, cand_start,
+                   cand_energy, cand_fp, cand_item, energy_tol, geometry_tol, item_cluster, visits, first_step,
+                   rejected):
+    """Steps step, step + 1, ... of one chain from minimum x (2N,) of energy u (catalogue index
+    `current`), in the kernel as long as each quench ends fragmented, unconverged or in a
+    catalogued minimum (landscape.known_minima.look_up); writes visits (steps,), first_step
+    (the first step, 1-based, reaching each item of the index; 0: none) and rejected
+    ([unstable, fragmented] counts).  Returns at the first other quench, for the caller to
+    classify: (step, x, u, current, quenched y, its U, its max|grad|); step = len(visits)
+    when the chain ended without one.  The steps are run_chain's, draw for draw."""
+    small = np.nonzero(species == 0)[0]
+    large = np.nonzero(species == 1)[0]
+    N = species.shape[0]
+    while step < visits.shape[0]:
+        y = x.copy()
+        if small.size and large.size and rng.random() < swap_probability:
+            i = small[rng.integers(0, small.size)]
+            j = large[rng.integers(0, large.size)]
+            y[2 * i], y[2 * i + 1], y[2 * j], y[2 * j + 1] = x[2 * j], x[2 * j + 1], x[2 * i], x[2 * i + 1]
+        else:
+            y += rng.normal(0.0, step_size, y.shape)
+        y, uy, gy, _ = quench(y, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull)
+        r = pair_distances(y)
+        connected, key, _ = graph_key(r, species, r_contact)
+        code = look_up(connected, gy, gtol, key, fingerprint_of(r, species) if connected else np.empty(0), uy,
+                       slot_of, slot_keys, slot_cert, cand_start, cand_energy, cand_fp, cand_item, energy_tol,
+                       geometry_tol)
+        if code == known_minima.MISS:
+            return step, x, u, current, y, uy, gy
+        if code == known_minima.NOT_CONVERGED:
+            rejected[0] += 1
+        elif code == known_minima.FRAGMENTED:
+            rejected[1] += 1
+        else:
+            if first_step[code] == 0:
+                first_step[code] = step + 1
+            du = uy - u
+            if du <= 0.0 or rng.random() < np.exp(-du / temperature):
+                x, u, current = y, uy, item_cluster[code]
+        visits[step] = current
+        step += 1
+    return step, x, u, current, x, u, 0.0
+
+
 def run_chain(task: ChainTask) -> ChainResult:
+    """One chain: the kernel runs every step whose quench it can classify; the others (a minimum
+    not catalogued, a graph key not met yet) are classified here and accepted or rejected with
+    the same draws."""
     hopping, classifier = task.hopping, task.classifier
     seed_seq = np.random.SeedSequence(hopping.seed).spawn(hopping.chains)[task.chain]
     rng = np.random.default_rng(seed_seq)
-    species = task.species.copy()
-    x = task.start_positions.ravel().copy()
-    u = task.start_energy
-    current = task.start_index
+    species = np.asarray(task.species, dtype=np.int64)
+    known = classifier.known()
+    m = classifier.minimiser
+    items = classifier.index.items
+    item_cluster = np.array([c.index for c in items], dtype=np.int64)
+    first_step = np.zeros(len(items), dtype=np.int64)
+    rejected = np.zeros(2, dtype=np.int64)
     result = ChainResult(np.zeros(hopping.steps, dtype=np.int64))
     found = MinimaIndex(classifier.settings.energy_tol, classifier.settings.geometry_tol)
-    small = np.nonzero(species == 0)[0]
-    large = np.nonzero(species == 1)[0]
-    for step in range(hopping.steps):
-        y = x.copy()
-        if small.size and large.size and rng.random() < hopping.swap_probability:
-            i, j = rng.choice(small), rng.choice(large)
-            y[2 * i:2 * i + 2], y[2 * j:2 * j + 2] = x[2 * j:2 * j + 2].copy(), x[2 * i:2 * i + 2].copy()
-        else:
-            y += rng.normal(0.0, hopping.step_size, y.shape)
-        xs, us, gs = classifier.quench(y[None, :], species, hopping.pull)
-        outcome = classifier.classify(xs[0], us[0], gs[0], species)
+    first_seen: dict = {}
+    x = np.ascontiguousarray(task.start_positions, dtype=np.float64).ravel().copy()
+    u = float(task.start_energy)
+    current = task.start_index
+    step = 0
+    while step < hopping.steps:
+        step, x, u, current, y, uy, gy = hop_until_miss(
+            x, u, current, step, rng, species, *classifier.potential.tables(), m.gradient_tol, m.max_iterations,
+            m.max_step, hopping.pull, hopping.step_size, hopping.temperature, hopping.swap_probability,
+            classifier.potential.r_inflection, *known.arrays(), item_cluster, result.visits, first_step, rejected)
+        if step == hopping.steps:
+            break
+        outcome = classifier.classify(y, uy, gy, species)
         if outcome.kind == UNSTABLE:
             result.unstable += 1
         elif outcome.kind == FRAGMENTED:
@@ -82,11 +141,19 @@ def run_chain(task: ChainTask) -> ChainResult:
                     outcome.cluster.found_by = "basin_hopping"
                 k = position + 1
                 key, state = ("new", k), -k
-            result.first_seen.setdefault(key, step + 1)
-            du = us[0] - u
+            first_seen.setdefault(key, step + 1)
+            du = uy - u
             if du <= 0.0 or rng.random() < np.exp(-du / hopping.temperature):
-                x, u, current = xs[0], us[0], state
+                x, u, current = y, uy, state
         result.visits[step] = current
+        step += 1
+    for k in np.nonzero(first_step)[0]:
+        key = (items[k].index, items[k].variant)
+        first_seen[key] = min(int(first_step[k]), first_seen.get(key, hopping.steps + 1))
+    # in order of the first visit, as one step-by-step loop would have met them
+    result.first_seen = dict(sorted(first_seen.items(), key=lambda item: item[1]))
+    result.unstable += int(rejected[0])
+    result.fragmented += int(rejected[1])
     result.new_clusters = found.items
     return result
 

@@ -12,8 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from landscape import known_minima
 from landscape.cluster import Cluster, CompositionEntry
 from landscape.contacts import contact_matrix, is_connected
+from landscape.known_minima import KnownMinima
 from landscape.labels import canonical_form, certificate
 from landscape.minima_index import MinimaIndex, same_minimum
 from landscape.minimize import minimize, quench_batch
@@ -97,6 +99,19 @@ LABELS: dict[bytes, str] = {}
 LABELS_MAX = 500_000
 
 
+def label_of_key(key: np.ndarray, ordered_species: np.ndarray) -> str:
+    """The certificate of a graph key (N*N,) uint8 whose bubbles have species ordered_species
+    (the species in the key's order), memoised in LABELS."""
+    N = ordered_species.shape[0]
+    memo = key.tobytes() + bytes([N, int(np.count_nonzero(ordered_species == 0))])
+    label = LABELS.get(memo)
+    if label is None:
+        label = certificate(key.reshape(N, N).astype(bool), ordered_species)
+        if len(LABELS) < LABELS_MAX:
+            LABELS[memo] = label
+    return label
+
+
 class Classifier:
     """Looks minima up in one composition of a catalogue.
 
@@ -113,12 +128,29 @@ class Classifier:
         self.gradient_tol = settings.gradient_tol
 
     def __getstate__(self) -> dict:
-        # a task sent to a worker carries its classifier: pickle the look-up, not the clusters
-        # (made once per classifier: each of a composition's tasks carries the same one)
+        # a task sent to a worker carries its classifier: pickle the look-ups, not the clusters
+        # (made once per classifier: each of a composition's tasks carries the same ones)
         lean = self.__dict__.get("_lean")
         if lean is None:
             lean = self.__dict__["_lean"] = self.index.lean()
+        self.known()
         return {**{k: v for k, v in self.__dict__.items() if k != "_lean"}, "index": lean}
+
+    def known(self) -> KnownMinima:
+        """The index as arrays for the kernels (landscape.known_minima), made on first use from the
+        catalogued minima's positions (so in the process that holds them)."""
+        known = self.__dict__.get("_known")
+        if known is None:
+            from landscape.graph_keys import graph_key, pair_distances
+            keys, labels = [], []
+            for m in self.index.items:
+                species = np.asarray(m.species, dtype=np.int64)
+                x = np.ascontiguousarray(m.positions, dtype=np.float64).ravel()
+                connected, key, order = graph_key(pair_distances(x), species, self.potential.r_inflection)
+                keys.append(key)
+                labels.append(label_of_key(key, species[order]))
+            known = self.__dict__["_known"] = KnownMinima(self.index, np.array(keys, dtype=np.uint8), labels)
+        return known
 
     @classmethod
     def for_entry(cls, entry: CompositionEntry, potential: Potential, settings: GrowthSettings) -> "Classifier":
@@ -140,30 +172,32 @@ class Classifier:
         """Outcomes of minimised configurations xs (M, 2N), energies us (M,), max|grad| gs (M,).
 
         Contacts, connectivity, fingerprints and graph keys come from one numba call for the
-        block (landscape.graph_keys); pynauty runs only for a graph key not met before, and the
+        block (landscape.graph_keys), and the catalogued minima are looked up in another
+        (landscape.known_minima); pynauty runs only for a graph key not met before, and the
         MS test only for a minimum that is not catalogued.  Gives the outcome of classify_full."""
         from landscape.graph_keys import block_keys
         species = np.asarray(species, dtype=np.int64)
         connected, keys, orders, fps = block_keys(np.ascontiguousarray(xs, dtype=np.float64), species,
                                                   self.potential.r_inflection)
-        N = species.shape[0]
-        species_key = bytes([N, int(np.count_nonzero(species == 0))])
+        known = self.known()
+        found = known.look_up_block(connected, np.asarray(gs, dtype=np.float64), self.gradient_tol, keys, fps,
+                                    np.asarray(us, dtype=np.float64))
         out = []
         for k in range(xs.shape[0]):
-            x, u, gmax = xs[k], float(us[k]), float(gs[k])
-            if not connected[k]:
+            code, u = found[k], float(us[k])
+            if code >= 0:
+                c = self.index.items[code]
+                out.append(Outcome(KNOWN, c.index, c.variant, u))
+            elif code == known_minima.FRAGMENTED:
                 out.append(Outcome(FRAGMENTED, energy=u, verdict="disconnected"))
-                continue
-            if not gmax < self.gradient_tol:
+            elif code == known_minima.NOT_CONVERGED:
                 out.append(Outcome(UNSTABLE, energy=u, verdict="not_converged"))
-                continue
-            key = keys[k].tobytes() + species_key
-            label = LABELS.get(key)
-            if label is None:
-                label = certificate(keys[k].reshape(N, N).astype(bool), species[orders[k]])
-                if len(LABELS) < LABELS_MAX:
-                    LABELS[key] = label
-            out.append(self._look_up(x, u, gmax, species, label, fps[k]))
+            else:
+                label = label_of_key(keys[k], species[orders[k]])
+                position = self.index.find_fingerprint(label, u, fps[k]) if self.index.has_label(label) else -1
+                if position >= 0:
+                    known.learn(keys[k], position)
+                out.append(self._look_up(xs[k], u, float(gs[k]), species, position))
         return out
 
     def classify_full(self, x: np.ndarray, u: float, gmax: float, species: np.ndarray) -> Outcome:
@@ -176,10 +210,12 @@ class Classifier:
         if not gmax < self.gradient_tol:
             return Outcome(UNSTABLE, energy=u, verdict="not_converged")
         label = certificate(adjacency, species)
-        return self._look_up(x, u, gmax, species, label, fingerprint_numpy(x.reshape(N, 2), species))
-
-    def _look_up(self, x, u, gmax, species, label, fp) -> Outcome:
+        fp = fingerprint_numpy(x.reshape(N, 2), species)
         k = self.index.find_fingerprint(label, u, fp) if self.index.has_label(label) else -1
+        return self._look_up(x, u, gmax, species, k)
+
+    def _look_up(self, x, u, gmax, species, k: int) -> Outcome:
+        """The outcome of a minimum that is items[k] of the index, or (k = -1) none of them."""
         if k >= 0:
             # the same minimum as a catalogued MS one (the same rule as growth's)
             c = self.index.items[k]

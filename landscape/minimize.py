@@ -338,26 +338,28 @@ def minimize(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
 
 
 @njit(cache=True)
-def quench_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull):
-    """Minimise many starting configurations, starts shape (M, 2N).
+def quench(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull):
+    """Minimise one starting configuration x0, shape (2N,): with pull > 0, first an L-BFGS
+    descent with the harmonic pull to the centroid (to max|grad| < 1e-3), then the pull is
+    switched off and the tight minimisation of `minimize` follows.
+    Returns (x, U, max|grad|, status)."""
+    x = x0.copy()
+    if pull > 0.0:
+        x, _, _, _, _ = lbfgs(x, species, sigma, eps, r_cut, m, n, 1e-3, max_iter, max_step, pull)
+    x, u, gmax, _, status = minimize(x, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step)
+    return x, u, gmax, status
 
-    With pull > 0, first an L-BFGS descent with the harmonic pull to the
-    centroid (to max|grad| < 1e-3), then the pull is switched off and the tight
-    minimisation of `minimize` follows.
-    Returns (x (M, 2N), U (M,), max|grad| (M,), status (M,)).
-    """
+
+@njit(cache=True)
+def quench_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull):
+    """`quench` for many starting configurations, starts shape (M, 2N).
+    Returns (x (M, 2N), U (M,), max|grad| (M,), status (M,))."""
     M = starts.shape[0]
     xs = np.empty_like(starts)
     us = np.empty(M)
     gs = np.empty(M)
     st = np.empty(M, dtype=np.int64)
     for k in range(M):
-        x = starts[k].copy()
-        if pull > 0.0:
-            x, _, _, _, _ = lbfgs(x, species, sigma, eps, r_cut, m, n, 1e-3, max_iter, max_step, pull)
-        x, u, gmax, _, status = minimize(x, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step)
-        xs[k] = x
-        us[k] = u
-        gs[k] = gmax
-        st[k] = status
+        xs[k], us[k], gs[k], st[k] = quench(starts[k], species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step,
+                                            pull)
     return xs, us, gs, st
