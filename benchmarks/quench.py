@@ -4,7 +4,8 @@
 
 'kernel' times landscape.minimize.quench_batch alone (L-BFGS + Newton to
 max|grad| < 1e-10), 'sample' the whole quench protocol with classification
-(clusters sample --protocol quench).  Two cores: two worker processes on
+(clusters sample --protocol quench), after a 500-run warm-up sample that loads the
+kernels (a one-off per process, about a second).  Two cores: two worker processes on
 independent halves, wall time.  If pele is importable, its compiled L-BFGS
 on the BLJCut potential (3D, starts with z = 0, so it stays in the plane) is
 timed on the same starts (both compositions) and the ratios printed.
@@ -106,6 +107,9 @@ def main():
         rows.append((f"{n_s}S{n_l}L", "kernel, 2 cores", two, ""))
         catalog = read_catalog(f"catalogs/{potential.name()}.h5")
         entry = catalog.entries[(n_s, n_l)]
+        # the kernels' first call in a process loads them from numba's cache (about a second,
+        # once per process): a small sample of another seed first, so that the rate is the rate
+        sample_quench(entry, potential, catalog.settings, 500, 2, "warm-up", workers=1)
         for workers in (1, 2):
             LABELS.clear()            # each run starts with no certificate met (a worker inherits the table)
             t = time.perf_counter()

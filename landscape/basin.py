@@ -55,7 +55,7 @@ class ChainResult:
 
 @njit(cache=True)
 def hop_until_miss(x, u, current, step, rng, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull,
-                   step_size, temperature, swap_probability, r_contact, slot_of, slot_keys, slot_cert, cand_start,
+                   step_size, temperature, swap_probability, r_contact, slot_hash, slot_keys, slot_cert, cand_start,
                    cand_energy, cand_fp, cand_item, energy_tol, geometry_tol, item_cluster, visits, first_step,
                    rejected):
     """Steps step, step + 1, ... of one chain from minimum x (2N,) of energy u (catalogue index
@@ -80,7 +80,7 @@ def hop_until_miss(x, u, current, step, rng, species, sigma, eps, r_cut, m, n, g
         r = pair_distances(y)
         connected, key, _ = graph_key(r, species, r_contact)
         code = look_up(connected, gy, gtol, key, fingerprint_of(r, species) if connected else np.empty(0), uy,
-                       slot_of, slot_keys, slot_cert, cand_start, cand_energy, cand_fp, cand_item, energy_tol,
+                       slot_hash, slot_keys, slot_cert, cand_start, cand_energy, cand_fp, cand_item, energy_tol,
                        geometry_tol)
         if code == known_minima.MISS:
             return step, x, u, current, y, uy, gy

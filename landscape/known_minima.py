@@ -6,9 +6,10 @@ with that certificate, in MinimaIndex order -> the first whose energy and
 fingerprint agree within the catalogue's tolerances (minima_index.same_minimum).
 `KnownMinima` holds the same three steps as arrays:
 
-    slots      the graph keys met so far (a 64-bit hash of the key -> slot; the slot keeps
-               the whole key, so a hash collision is a miss, never a wrong answer) and the
-               number of each key's certificate among the catalogued certificates
+    slots      the graph keys met so far, sorted by a 64-bit hash of the key (found by
+               bisection; the slot keeps the whole key, so a hash collision is a miss, never
+               a wrong answer), and the number of each key's certificate among the
+               catalogued certificates
     candidates per certificate number, its minima in MinimaIndex order: energy,
                fingerprint, position in MinimaIndex.items
 
@@ -23,8 +24,6 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
-from numba.core import types
-from numba.typed import Dict
 
 FRAGMENTED, NOT_CONVERGED, MISS = -1, -2, -3
 
@@ -40,7 +39,7 @@ def key_hash(key):
 
 
 @njit(cache=True)
-def look_up(connected, gmax, gtol, key, fp, u, slot_of, slot_keys, slot_cert, cand_start, cand_energy,
+def look_up(connected, gmax, gtol, key, fp, u, slot_hash, slot_keys, slot_cert, cand_start, cand_energy,
             cand_fp, cand_item, energy_tol, geometry_tol):
     """Position in MinimaIndex.items of the catalogued minimum a quenched configuration is, or
     FRAGMENTED (contact graph not connected), NOT_CONVERGED (max|grad| not below gtol), MISS.
@@ -50,9 +49,9 @@ def look_up(connected, gmax, gtol, key, fp, u, slot_of, slot_keys, slot_cert, ca
     if not gmax < gtol:
         return NOT_CONVERGED
     h = key_hash(key)
-    if h not in slot_of:
+    s = np.searchsorted(slot_hash, h)
+    if s == slot_hash.shape[0] or slot_hash[s] != h:
         return MISS
-    s = slot_of[h]
     for t in range(key.shape[0]):
         if slot_keys[s, t] != key[t]:
             return MISS
@@ -72,23 +71,14 @@ def look_up(connected, gmax, gtol, key, fp, u, slot_of, slot_keys, slot_cert, ca
 
 
 @njit(cache=True)
-def look_up_block(connected, gs, gtol, keys, fps, us, slot_of, slot_keys, slot_cert, cand_start, cand_energy,
+def look_up_block(connected, gs, gtol, keys, fps, us, slot_hash, slot_keys, slot_cert, cand_start, cand_energy,
                   cand_fp, cand_item, energy_tol, geometry_tol):
     """look_up for every configuration of a block: keys (M, N*N), fps (M, F), us, gs (M,) -> (M,)."""
     out = np.empty(keys.shape[0], dtype=np.int64)
     for k in range(keys.shape[0]):
-        out[k] = look_up(connected[k], gs[k], gtol, keys[k], fps[k], us[k], slot_of, slot_keys, slot_cert,
+        out[k] = look_up(connected[k], gs[k], gtol, keys[k], fps[k], us[k], slot_hash, slot_keys, slot_cert,
                          cand_start, cand_energy, cand_fp, cand_item, energy_tol, geometry_tol)
     return out
-
-
-@njit(cache=True)
-def _slot_dict(hashes):
-    d = Dict.empty(key_type=types.int64, value_type=types.int64)
-    for s in range(hashes.shape[0]):
-        if hashes[s] not in d:
-            d[hashes[s]] = s
-    return d
 
 
 class KnownMinima:
@@ -116,25 +106,17 @@ class KnownMinima:
         self.cand_fp = np.asarray(fps, dtype=np.float64).reshape(len(items), width)
         self.cand_item = np.asarray(items, dtype=np.int64)
         kept = [(key, number[label]) for key, label in zip(keys, labels) if label in number]
-        self.slot_keys = (np.asarray([key for key, _ in kept], dtype=np.uint8) if kept
+        hashes = np.array([key_hash(key) for key, _ in kept], dtype=np.int64)
+        # sorted by hash; of keys sharing a hash the first is kept (the others stay misses)
+        _, first = np.unique(hashes, return_index=True)
+        self.slot_hash = hashes[first]
+        self.slot_keys = (np.array([kept[k][0] for k in first], dtype=np.uint8) if kept
                           else np.zeros((0, 0), dtype=np.uint8))
-        self.slot_cert = np.asarray([c for _, c in kept], dtype=np.int64)
-        self._slot_of = None
-
-    def __getstate__(self) -> dict:
-        return {k: v for k, v in self.__dict__.items() if k != "_slot_of"} | {"_slot_of": None}
-
-    @property
-    def slot_of(self):
-        """hash -> slot, a numba typed Dict (made where it is used: it does not pickle)."""
-        if self._slot_of is None:
-            hashes = np.array([key_hash(k) for k in self.slot_keys], dtype=np.int64)
-            self._slot_of = _slot_dict(hashes)
-        return self._slot_of
+        self.slot_cert = np.array([kept[k][1] for k in first], dtype=np.int64)
 
     def arrays(self) -> tuple:
         """The look_up arguments after (connected, gmax, gtol, key, fp, u)."""
-        return (self.slot_of, self.slot_keys, self.slot_cert, self.cand_start, self.cand_energy, self.cand_fp,
+        return (self.slot_hash, self.slot_keys, self.slot_cert, self.cand_start, self.cand_energy, self.cand_fp,
                 self.cand_item, self.energy_tol, self.geometry_tol)
 
     def look_up_block(self, connected, gs, gtol, keys, fps, us) -> np.ndarray:
@@ -143,11 +125,11 @@ class KnownMinima:
     def learn(self, key: np.ndarray, position: int) -> None:
         """key (N*N,) uint8 is the graph key of a configuration found to be items[position]."""
         h = key_hash(key)
-        slot_of = self.slot_of
-        if h in slot_of:
+        s = int(np.searchsorted(self.slot_hash, h))
+        if s < self.slot_hash.shape[0] and self.slot_hash[s] == h:
             return          # met before (or a hash collision: that key stays a miss)
-        if self.slot_keys.shape[0] == 0:
+        if self.slot_keys.shape[1] != key.shape[0]:
             self.slot_keys = np.zeros((0, key.shape[0]), dtype=np.uint8)
-        self.slot_keys = np.concatenate([self.slot_keys, key[None, :].astype(np.uint8)])
-        self.slot_cert = np.append(self.slot_cert, self.item_cert[position])
-        slot_of[h] = self.slot_keys.shape[0] - 1
+        self.slot_hash = np.insert(self.slot_hash, s, h)
+        self.slot_keys = np.insert(self.slot_keys, s, key.astype(np.uint8), axis=0)
+        self.slot_cert = np.insert(self.slot_cert, s, self.item_cert[position])

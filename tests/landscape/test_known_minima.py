@@ -65,7 +65,7 @@ def test_a_hash_match_with_another_key_is_a_miss():
     x, species = c.positions.ravel()[None, :], c.species.astype(np.int64)
     code, key = _look_up(known, classifier, x, species, c.energy)
     assert code == 0
-    slot = known.slot_of[known_minima.key_hash(key)]
+    slot = np.searchsorted(known.slot_hash, known_minima.key_hash(key))
     known.slot_keys[slot, 1] ^= 1          # the slot now holds another key under that hash
     assert _look_up(known, classifier, x, species, c.energy)[0] == known_minima.MISS
 
