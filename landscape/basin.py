@@ -19,10 +19,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
+from landscape import known_minima
 from landscape.classify import FRAGMENTED, KNOWN, UNSTABLE, Classifier
 from landscape.cluster import CompositionEntry
 from landscape.graph_keys import fingerprint_of, graph_key, pair_distances
-from landscape import known_minima
 from landscape.known_minima import look_up
 from landscape.minima_index import MinimaIndex
 from landscape.minimize import quench
@@ -67,7 +67,6 @@ def hop_until_miss(x, u, current, step, rng, species, sigma, eps, r_cut, m, n, g
     when the chain ended without one.  The steps are run_chain's, draw for draw."""
     small = np.nonzero(species == 0)[0]
     large = np.nonzero(species == 1)[0]
-    N = species.shape[0]
     while step < visits.shape[0]:
         y = x.copy()
         if small.size and large.size and rng.random() < swap_probability:
@@ -110,7 +109,6 @@ def run_chain(task: ChainTask) -> ChainResult:
     known = classifier.known()
     m = classifier.minimiser
     items = classifier.index.items
-    item_cluster = np.array([c.index for c in items], dtype=np.int64)
     first_step = np.zeros(len(items), dtype=np.int64)
     rejected = np.zeros(2, dtype=np.int64)
     result = ChainResult(np.zeros(hopping.steps, dtype=np.int64))
@@ -124,7 +122,7 @@ def run_chain(task: ChainTask) -> ChainResult:
         step, x, u, current, y, uy, gy = hop_until_miss(
             x, u, current, step, rng, species, *classifier.potential.tables(), m.gradient_tol, m.max_iterations,
             m.max_step, hopping.pull, hopping.step_size, hopping.temperature, hopping.swap_probability,
-            classifier.potential.r_inflection, *known.arrays(), item_cluster, result.visits, first_step, rejected)
+            classifier.potential.r_inflection, *known.arrays(), known.item_cluster, result.visits, first_step, rejected)
         if step == hopping.steps:
             break
         outcome = classifier.classify(y, uy, gy, species)

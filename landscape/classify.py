@@ -15,7 +15,6 @@ import numpy as np
 from landscape import known_minima
 from landscape.cluster import Cluster, CompositionEntry
 from landscape.contacts import contact_matrix, is_connected
-from landscape.known_minima import KnownMinima
 from landscape.labels import canonical_form, certificate
 from landscape.minima_index import MinimaIndex, same_minimum
 from landscape.minimize import minimize, quench_batch
@@ -136,7 +135,7 @@ class Classifier:
         self.known()
         return {**{k: v for k, v in self.__dict__.items() if k != "_lean"}, "index": lean}
 
-    def known(self) -> KnownMinima:
+    def known(self) -> known_minima.KnownMinima:
         """The index as arrays for the kernels (landscape.known_minima), made on first use from the
         catalogued minima's positions (so in the process that holds them)."""
         known = self.__dict__.get("_known")
@@ -149,7 +148,8 @@ class Classifier:
                 connected, key, order = graph_key(pair_distances(x), species, self.potential.r_inflection)
                 keys.append(key)
                 labels.append(label_of_key(key, species[order]))
-            known = self.__dict__["_known"] = KnownMinima(self.index, np.array(keys, dtype=np.uint8), labels)
+            known = known_minima.KnownMinima(self.index, np.array(keys, dtype=np.uint8), labels)
+            self.__dict__["_known"] = known
         return known
 
     @classmethod

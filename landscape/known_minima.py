@@ -25,6 +25,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from landscape.graph_keys import fingerprints_within
+
 FRAGMENTED, NOT_CONVERGED, MISS = -1, -2, -3
 
 
@@ -57,15 +59,8 @@ def look_up(connected, gmax, gtol, key, fp, u, slot_hash, slot_keys, slot_cert, 
             return MISS
     c = slot_cert[s]
     for k in range(cand_start[c], cand_start[c + 1]):
-        # same_minimum, term for term
-        if not abs(cand_energy[k] - u) < energy_tol:
-            continue
-        within = True
-        for t in range(fp.shape[0]):
-            if not abs(cand_fp[k, t] - fp[t]) < geometry_tol:
-                within = False
-                break
-        if within:
+        # minima_index.same_minimum, term for term
+        if abs(cand_energy[k] - u) < energy_tol and fingerprints_within(cand_fp[k], fp, geometry_tol):
             return cand_item[k]
     return MISS
 
@@ -89,9 +84,10 @@ class KnownMinima:
 
     def __init__(self, index, keys: np.ndarray, labels: list[str]):
         self.energy_tol, self.geometry_tol = index.energy_tol, index.geometry_tol
-        by_label = index._by_label
+        by_label = index.by_certificate()
         number = {label: c for c, label in enumerate(by_label)}
         self.item_cert = np.zeros(len(index.items), dtype=np.int64)
+        self.item_cluster = np.array([getattr(m, "index", 0) for m in index.items], dtype=np.int64)  # catalogue index
         starts, energies, fps, items = [0], [], [], []
         for label, known in by_label.items():
             for k, fp in known:

@@ -110,6 +110,11 @@ class MinimaIndex:
         out._by_label = {label: list(known) for label, known in self._by_label.items()}
         return out
 
+    def by_certificate(self) -> dict[str, list[tuple[int, np.ndarray]]]:
+        """certificate -> [(position in items, fingerprint), ...], in the order find tries them
+        (read it, do not change it)."""
+        return self._by_label
+
     def grouped(self) -> list:
         """Every minimum, grouped by certificate in order of the first of each certificate."""
         return [self.items[k] for known in self._by_label.values() for k, _ in known]
