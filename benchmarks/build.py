@@ -3,7 +3,8 @@
     python benchmarks/build.py [--nmax 7] [--potential 12,6] [--mixing jkr] [--workers K]
 
 The growth alone (--no-complete); with --nmax 8 or more also the default build,
-which checks each size (basin hopping and random quenches) before the next grows.
+which checks each size (basin hopping and random quenches) before the next grows:
+once to compile the check's kernels, then warm.
 
 Prints wall time, minimisations and candidates per second, and peak memory.
 """
@@ -48,7 +49,8 @@ def main():
         rows = []
         runs = [("cold (compiling)", False), ("warm", False), ("warm", False)]
         if args.nmax >= 8:
-            runs.append(("warm, with the check", True))
+            # the check's kernels (basin hopping's steps, the look-up) are not compiled by a growth
+            runs += [("check's kernels compiling", True), ("warm, with the check", True)]
         for label, complete in runs:
             wall, peak = run_build(args.potential, args.mixing, args.workers, out, cache, args.nmax, complete)
             catalog = read_catalog(out)
