@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def lj_coefficients(m, n):
     """(A, B) with V = eps [A (s/r)^m - B (s/r)^n]."""
     return 2.0 ** (m / 6.0) * n / (m - n), 2.0 ** (n / 6.0) * m / (m - n)
@@ -80,10 +80,11 @@ def energy(x, species, sigma, eps, r_cut, m, n):
 
 
 @njit(cache=True, inline="always")
-def _pair_sum(x, species, s2, c2, eps, A, B, m, n, mh, nh, even, g):
-    """The pair loop of energy_gradient; s2, c2: sigma^2 and r_cut^2 tables (2, 2).  Inlined
-    with literal mh, nh where energy_gradient knows them, so that the compiler unrolls
-    even_powers (the same multiplications, so the same bits)."""
+def _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g):
+    """The pair loop of energy_gradient.  Inlined with literal mh, nh where energy_gradient
+    knows them, so that the compiler unrolls even_powers (the same multiplications, so the
+    same bits).  sigma^2 and r_cut^2 are squared per pair rather than kept in (2, 2) tables:
+    two small arrays allocated per call cost as much as the 28 pairs of N = 8."""
     N = species.shape[0]
     mA = -m * A
     nB = n * B
@@ -103,8 +104,10 @@ def _pair_sum(x, species, s2, c2, eps, A, B, m, n, mh, nh, even, g):
             dx = xi - x[2 * j]
             dy = yi - x[2 * j + 1]
             r2 = dx * dx + dy * dy
-            if r2 < c2[a, b]:
-                q2 = s2[a, b] / r2
+            rc = r_cut[a, b]
+            if r2 < rc * rc:
+                s = sigma[a, b]
+                q2 = (s * s) / r2
                 if even:
                     qm, qn = even_powers(q2, mh, nh)
                 else:
@@ -125,22 +128,21 @@ def _pair_sum(x, species, s2, c2, eps, A, B, m, n, mh, nh, even, g):
 def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
     """U(x); writes dU/dx into g, shape (2N,).  Works on r^2 only: with even integer
     exponents the pair loop needs no square root and no general pow().  The shipped
-    potentials' exponents get a loop of their own with the powers unrolled (25 % faster)."""
-    A, B = lj_coefficients(m, n)
+    potentials' exponents get a loop of their own with the powers unrolled (25 % faster)
+    and A, B computed from literal exponents, which the compiler can fold (otherwise two
+    pow() calls per call)."""
     mh, nh, even = _even_halves(m, n)
-    s2 = np.empty((2, 2))
-    c2 = np.empty((2, 2))
-    for a in range(2):
-        for b in range(2):
-            s2[a, b] = sigma[a, b] * sigma[a, b]
-            c2[a, b] = r_cut[a, b] * r_cut[a, b]
     if even and mh == 6 and nh == 3:
-        return _pair_sum(x, species, s2, c2, eps, A, B, m, n, 6, 3, True, g)
+        A, B = lj_coefficients(12.0, 6.0)
+        return _pair_sum(x, species, sigma, eps, r_cut, A, B, 12.0, 6.0, 6, 3, True, g)
     if even and mh == 10 and nh == 5:
-        return _pair_sum(x, species, s2, c2, eps, A, B, m, n, 10, 5, True, g)
+        A, B = lj_coefficients(20.0, 10.0)
+        return _pair_sum(x, species, sigma, eps, r_cut, A, B, 20.0, 10.0, 10, 5, True, g)
     if even and mh == 15 and nh == 25:
-        return _pair_sum(x, species, s2, c2, eps, A, B, m, n, 15, 25, True, g)
-    return _pair_sum(x, species, s2, c2, eps, A, B, m, n, mh, nh, even, g)
+        A, B = lj_coefficients(30.0, 50.0)
+        return _pair_sum(x, species, sigma, eps, r_cut, A, B, 30.0, 50.0, 15, 25, True, g)
+    A, B = lj_coefficients(m, n)
+    return _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g)
 
 
 @njit(cache=True)
