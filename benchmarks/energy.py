@@ -17,7 +17,7 @@ import numpy as np
 from numba import njit
 
 from landscape.energy import energy_gradient
-from landscape.minimize import quench_batch
+from landscape.batch_minimize import quench_batch
 from landscape.potential import Potential, parse_exponents
 from landscape.settings import MinimiserSettings
 

@@ -21,7 +21,7 @@ import numpy as np
 from landscape.catalog import read_catalog
 from landscape.classify import LABELS
 from landscape.composition import species_array
-from landscape.minimize import quench_batch
+from landscape.batch_minimize import quench_batch
 from landscape.potential import Potential, parse_exponents
 from landscape.sampling import box_side, sample_quench
 

@@ -13,11 +13,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from landscape import known_minima
+from landscape.batch_minimize import quench_batch
 from landscape.cluster import Cluster, CompositionEntry
 from landscape.contacts import contact_matrix, is_connected
 from landscape.labels import canonical_form, certificate
 from landscape.minima_index import MinimaIndex, same_minimum
-from landscape.minimize import minimize, quench_batch
+from landscape.minimize import minimize
 from landscape.potential import Potential
 from landscape.settings import GrowthSettings, MinimiserSettings
 from landscape.stability import STABLE, assess

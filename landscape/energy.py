@@ -124,8 +124,8 @@ def _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g):
     return u
 
 
-@njit(cache=True)
-def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
+@njit(cache=True, inline="always")
+def _energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
     """U(x); writes dU/dx into g, shape (2N,).  Works on r^2 only: with even integer
     exponents the pair loop needs no square root and no general pow().  The shipped
     potentials' exponents get a loop of their own with the powers unrolled (25 % faster)
@@ -143,6 +143,12 @@ def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
         return _pair_sum(x, species, sigma, eps, r_cut, A, B, 30.0, 50.0, 15, 25, True, g)
     A, B = lj_coefficients(m, n)
     return _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g)
+
+
+@njit(cache=True)
+def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
+    """U(x); writes dU/dx into g, shape (2N,) (the pair loop of _energy_gradient)."""
+    return _energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
 
 
 @njit(cache=True)
@@ -164,10 +170,86 @@ def energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, pull, g):
     The harmonic pull is a sampling aid only (it draws bubbles of a very
     short-ranged potential together); pull = 0 gives plain U.
     """
-    u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+    # _energy_gradient inlined: one call per evaluation rather than two (a numba call passing
+    # arrays costs tens of ns, a fifth of an N = 6 evaluation)
+    u = _energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
     if pull == 0.0:
         return u
+    return _add_pull(x, pull, u, g)
+
+
+@njit(cache=True, inline="always")
+def _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, ga, gb):
+    """_pair_sum for two configurations of one species vector at once: (U_a, U_b), gradients
+    into ga, gb.  Each configuration gets exactly _pair_sum's operations in _pair_sum's order
+    (so the same bits); the two independent chains of additions interleave, which a single
+    chain's latency leaves the processor room for."""
     N = species.shape[0]
+    mA = -m * A
+    nB = n * B
+    ua = 0.0
+    ub = 0.0
+    for k in range(2 * N):
+        ga[k] = 0.0
+        gb[k] = 0.0
+    for i in range(N):
+        a = species[i]
+        xia = xa[2 * i]
+        yia = xa[2 * i + 1]
+        xib = xb[2 * i]
+        yib = xb[2 * i + 1]
+        gxa = ga[2 * i]
+        gya = ga[2 * i + 1]
+        gxb = gb[2 * i]
+        gyb = gb[2 * i + 1]
+        for j in range(i + 1, N):
+            b = species[j]
+            rc = r_cut[a, b]
+            c2 = rc * rc
+            s = sigma[a, b]
+            s2 = s * s
+            e = eps[a, b]
+            dxa = xia - xa[2 * j]
+            dya = yia - xa[2 * j + 1]
+            dxb = xib - xb[2 * j]
+            dyb = yib - xb[2 * j + 1]
+            r2a = dxa * dxa + dya * dya
+            r2b = dxb * dxb + dyb * dyb
+            if r2a < c2:
+                q2 = s2 / r2a
+                if even:
+                    qm, qn = even_powers(q2, mh, nh)
+                else:
+                    qm, qn = powers(np.sqrt(q2), m, n)
+                ua += e * (A * qm - B * qn)
+                f = e * (mA * qm + nB * qn) / r2a
+                gxa += f * dxa
+                gya += f * dya
+                ga[2 * j] -= f * dxa
+                ga[2 * j + 1] -= f * dya
+            if r2b < c2:
+                q2 = s2 / r2b
+                if even:
+                    qm, qn = even_powers(q2, mh, nh)
+                else:
+                    qm, qn = powers(np.sqrt(q2), m, n)
+                ub += e * (A * qm - B * qn)
+                f = e * (mA * qm + nB * qn) / r2b
+                gxb += f * dxb
+                gyb += f * dyb
+                gb[2 * j] -= f * dxb
+                gb[2 * j + 1] -= f * dyb
+        ga[2 * i] = gxa
+        ga[2 * i + 1] = gya
+        gb[2 * i] = gxb
+        gb[2 * i + 1] = gyb
+    return ua, ub
+
+
+@njit(cache=True, inline="always")
+def _add_pull(x, pull, u, g):
+    """u + (pull/2) sum_i |x_i - centroid|^2, its gradient added into g."""
+    N = x.shape[0] // 2
     cx, cy = centroid(x)
     for i in range(N):
         dx = x[2 * i] - cx
@@ -176,6 +258,28 @@ def energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, pull, g):
         g[2 * i] += pull * dx
         g[2 * i + 1] += pull * dy
     return u
+
+
+@njit(cache=True, inline="always")
+def energy_gradient_pulled_two(xa, xb, species, sigma, eps, r_cut, m, n, pull, ga, gb):
+    """energy_gradient_pulled of two configurations, xa and xb (2N,), at once: (U_a, U_b),
+    gradients into ga, gb; the same bits as two calls, in about 0.6 of their time."""
+    mh, nh, even = _even_halves(m, n)
+    if even and mh == 6 and nh == 3:
+        A, B = lj_coefficients(12.0, 6.0)
+        ua, ub = _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, 12.0, 6.0, 6, 3, True, ga, gb)
+    elif even and mh == 10 and nh == 5:
+        A, B = lj_coefficients(20.0, 10.0)
+        ua, ub = _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, 20.0, 10.0, 10, 5, True, ga, gb)
+    elif even and mh == 15 and nh == 25:
+        A, B = lj_coefficients(30.0, 50.0)
+        ua, ub = _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, 30.0, 50.0, 15, 25, True, ga, gb)
+    else:
+        A, B = lj_coefficients(m, n)
+        ua, ub = _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, ga, gb)
+    if pull == 0.0:
+        return ua, ub
+    return _add_pull(xa, pull, ua, ga), _add_pull(xb, pull, ub, gb)
 
 
 def gradient(x, species, sigma, eps, r_cut, m, n):

@@ -20,6 +20,7 @@ from landscape.energy import centroid, energy_gradient, energy_gradient_pulled
 from landscape.hessian import hessian
 
 CONVERGED, MAX_ITERATIONS, STALLED = 0, 1, 2
+MEMORY = 8          # L-BFGS memory: curvature pairs kept
 STATUS_NAMES = ("converged", "max_iterations", "stalled")
 
 
@@ -55,15 +56,47 @@ def biggest_step(d):
     return np.sqrt(biggest)
 
 
+@njit(cache=True, inline="always")
+def memory_slot(head, k, M):
+    """Row of S, Y holding the k-th most recent curvature pair (k = 0: the newest)."""
+    idx = head - 1 - k
+    if idx < 0:
+        idx += M
+    return idx
+
+
+@njit(cache=True, inline="always")
+def first_loop_step(S, Y, rho, alpha, idx, d):
+    """One step of the two-loop recursion's first loop on d (2N,), memory row idx."""
+    a = 0.0
+    for j in range(d.shape[0]):
+        a += S[idx, j] * d[j]
+    a *= rho[idx]
+    alpha[idx] = a
+    for j in range(d.shape[0]):
+        d[j] -= a * Y[idx, j]
+
+
+@njit(cache=True, inline="always")
+def second_loop_step(S, Y, rho, alpha, idx, d):
+    """One step of the second loop."""
+    beta = 0.0
+    for j in range(d.shape[0]):
+        beta += Y[idx, j] * d[j]
+    c = alpha[idx] - rho[idx] * beta
+    for j in range(d.shape[0]):
+        d[j] += c * S[idx, j]
+
+
 @njit(cache=True)
 def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0.0):
-    """L-BFGS (memory 8) until max|grad| < gtol.
+    """L-BFGS (memory MEMORY) until max|grad| < gtol.
 
     max_step caps the largest single-bubble displacement of a step (sigma_LL);
     pull > 0 adds the harmonic pull of energy.energy_gradient_pulled.
     Returns (x, U, max|grad|, iterations, status).
     """
-    M = 8
+    M = MEMORY
     D = x0.shape[0]
     S = np.zeros((M, D))
     Y = np.zeros((M, D))
@@ -92,28 +125,11 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
         for j in range(D):
             d[j] = -g[j]
         for k in range(stored):
-            idx = head - 1 - k
-            if idx < 0:
-                idx += M
-            a = 0.0
-            for j in range(D):
-                a += S[idx, j] * d[j]
-            a *= rho[idx]
-            alpha_k[idx] = a
-            for j in range(D):
-                d[j] -= a * Y[idx, j]
+            first_loop_step(S, Y, rho, alpha_k, memory_slot(head, k, M), d)
         for j in range(D):
             d[j] *= gamma
         for k in range(stored - 1, -1, -1):
-            idx = head - 1 - k
-            if idx < 0:
-                idx += M
-            beta = 0.0
-            for j in range(D):
-                beta += Y[idx, j] * d[j]
-            c = alpha_k[idx] - rho[idx] * beta
-            for j in range(D):
-                d[j] += c * S[idx, j]
+            second_loop_step(S, Y, rho, alpha_k, memory_slot(head, k, M), d)
         slope = _dot(g, d)
         if slope >= 0.0 or gmax > 1e3:
             # Not a descent direction, or deep overlap where curvature pairs
@@ -316,15 +332,18 @@ def minimize(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
     """L-BFGS to max|grad| < 1e-6 (or gtol if looser), then modified Newton to
     gtol; if Newton stalls (an energy step at r_cut in its way), L-BFGS takes
     over again, up to three rounds.  Returns (x, U, max|grad|, iterations, status)."""
+    x, u, gmax, it, status = lbfgs(x0, species, sigma, eps, r_cut, m, n, max(gtol, 1e-6), max_iter, max_step)
+    return finish_minimize(x, u, gmax, it, status, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step)
+
+
+@njit(cache=True)
+def finish_minimize(x, u, gmax, total, status, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
+    """`minimize` after its first L-BFGS round, which returned (x, u, gmax, total, status)."""
     coarse = max(gtol, 1e-6)
-    x = x0
-    total = 0
-    u = 0.0
-    gmax = np.inf
-    status = STALLED
-    for _ in range(3):
-        x, u, gmax, it, status = lbfgs(x, species, sigma, eps, r_cut, m, n, coarse, max_iter, max_step)
-        total += it
+    for rounds in range(3):
+        if rounds > 0:
+            x, u, gmax, it, status = lbfgs(x, species, sigma, eps, r_cut, m, n, coarse, max_iter, max_step)
+            total += it
         if status == MAX_ITERATIONS:
             break
         if gmax < gtol:
@@ -348,18 +367,3 @@ def quench(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull)
         x, _, _, _, _ = lbfgs(x, species, sigma, eps, r_cut, m, n, 1e-3, max_iter, max_step, pull)
     x, u, gmax, _, status = minimize(x, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step)
     return x, u, gmax, status
-
-
-@njit(cache=True)
-def quench_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull):
-    """`quench` for many starting configurations, starts shape (M, 2N).
-    Returns (x (M, 2N), U (M,), max|grad| (M,), status (M,))."""
-    M = starts.shape[0]
-    xs = np.empty_like(starts)
-    us = np.empty(M)
-    gs = np.empty(M)
-    st = np.empty(M, dtype=np.int64)
-    for k in range(M):
-        xs[k], us[k], gs[k], st[k] = quench(starts[k], species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step,
-                                            pull)
-    return xs, us, gs, st
