@@ -8,6 +8,7 @@ catalogue was grown with.
 """
 from __future__ import annotations
 
+import uuid
 from dataclasses import dataclass
 
 import numpy as np
@@ -112,6 +113,11 @@ def label_of_key(key: np.ndarray, ordered_species: np.ndarray) -> str:
     return label
 
 
+# the look-ups of the classifiers this process has received, by token (oldest dropped first)
+KNOWN_IN_PROCESS: dict = {}
+KNOWN_IN_PROCESS_MAX = 256
+
+
 class Classifier:
     """Looks minima up in one composition of a catalogue.
 
@@ -126,6 +132,7 @@ class Classifier:
         self.settings = settings
         self.minimiser = settings.minimiser
         self.gradient_tol = settings.gradient_tol
+        self.token = uuid.uuid4().hex   # names this classifier's copies in worker processes
 
     def __getstate__(self) -> dict:
         # a task sent to a worker carries its classifier: pickle the look-ups, not the clusters
@@ -135,6 +142,22 @@ class Classifier:
             lean = self.__dict__["_lean"] = self.index.lean()
         self.known()
         return {**{k: v for k, v in self.__dict__.items() if k != "_lean"}, "index": lean}
+
+    def __setstate__(self, state: dict) -> None:
+        # In a worker, every task of a composition arrives with its own copy of the classifier;
+        # the copies share one look-up per process, so that the graph keys one task learned
+        # (KnownMinima.learn) answer in the kernel for the composition's next tasks there, as
+        # they do for all tasks when one process runs them all.  A look-up only answers what the
+        # full path would: this changes the speed, never a result.
+        self.__dict__.update(state)
+        token = state.get("token")
+        shared = KNOWN_IN_PROCESS.get(token)
+        if shared is not None:
+            self.__dict__["_known"] = shared
+        elif token is not None and "_known" in state:
+            if len(KNOWN_IN_PROCESS) >= KNOWN_IN_PROCESS_MAX:
+                KNOWN_IN_PROCESS.pop(next(iter(KNOWN_IN_PROCESS)))
+            KNOWN_IN_PROCESS[token] = state["_known"]
 
     def known(self) -> known_minima.KnownMinima:
         """The index as arrays for the kernels (landscape.known_minima), made on first use from the

@@ -56,3 +56,25 @@ def test_relabelled_minima_classify_to_their_cluster():
         x = (c.positions[perm] @ np.array([[0.6, -0.8], [0.8, 0.6]]) + 3.0).ravel()
         o = classifier.classify(x, c.energy, 0.0, c.species[perm])
         assert (o.kind, o.index, o.variant) == (KNOWN, c.index, c.variant)
+
+
+def test_copies_of_a_classifier_in_one_process_share_its_look_up():
+    """Every task of a composition brings its own pickled copy of the classifier; in a worker the
+    copies share one look-up, so what one task learned serves the next (the results are the
+    full path's either way: tests/landscape/test_basin.py, tests/enumerate/test_completeness.py)."""
+    import pickle
+    catalog = read_catalog("catalogs/lj12-6_jkr.h5")
+    entry = catalog.entries[(3, 3)]
+    classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings)
+    other = Classifier.for_entry(entry, catalog.potential, catalog.settings)
+    blob = pickle.dumps(classifier)
+    first, second = pickle.loads(blob), pickle.loads(blob)
+    assert first.known() is second.known()
+    assert pickle.loads(pickle.dumps(other)).known() is not first.known()
+    # the keys one copy learns (quenched minima whose key the catalogue's own geometry did not
+    # give) are the other's
+    species = species_array(3, 3)
+    slots = len(second.known().slot_hash)
+    starts = np.random.default_rng(5).uniform(0.0, box_side(species, catalog.potential, 0.3), (2000, 12))
+    first.classify_block(*first.quench(starts, species, 0.02), species)
+    assert len(second.known().slot_hash) > slots

@@ -1,0 +1,86 @@
+"""Where the completeness check's time goes: its trials one by one, and its workers' timelines.
+
+    python benchmarks/check_cost.py [--n 8] [--workers 2]
+
+On the shipped (12,6) JKR catalogue, the tasks of `clusters complete --n N` at the default
+effort (basin-hopping chains and blocks of random quenches, as run_completeness plans them):
+first every task in this process (seconds and microseconds per trial for each kind), then
+all of them through the worker pool, with each worker's busy time against the map's wall
+time (what the workers lose to waiting and to the tail) and what the parent adds around
+the map (run_completeness on a fresh copy of the catalogue).
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import time
+
+from enumerate.completeness import plan_check, run_completeness, run_search
+from landscape.basin import ChainTask
+from landscape.catalog import read_catalog
+from landscape.parallel import Pool
+from landscape.settings import HoppingSettings, QuenchSettings, SurveySettings
+
+SHIPPED = os.path.join(os.path.dirname(__file__), "..", "catalogs", "lj12-6_jkr.h5")
+EPOCH = time.perf_counter()
+
+
+def check_tasks(catalog, n: int, hopping: HoppingSettings, survey: SurveySettings) -> list:
+    """The tasks run_completeness sends for size n, in its order."""
+    tasks = []
+    for entry in catalog.at(n):
+        minima = len(entry.all_minima())
+        chains = dataclasses.replace(hopping, steps=survey.steps_for(minima, hopping.chains))
+        quench = QuenchSettings(packing=survey.packing, pull=hopping.pull)
+        tasks += plan_check(catalog, entry, chains, survey.quenches_for(minima), quench).tasks
+    return tasks
+
+
+def timed_search(task):
+    """Worker: the task's (pid, start, end) on the clock of this module's import."""
+    start = time.perf_counter() - EPOCH
+    run_search(task)
+    return os.getpid(), start, time.perf_counter() - EPOCH
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=8)
+    ap.add_argument("--workers", type=int, default=os.cpu_count())
+    args = ap.parse_args()
+    hopping, survey = HoppingSettings(seed=1), SurveySettings()
+    catalog = read_catalog(SHIPPED)
+    tasks = check_tasks(catalog, args.n, hopping, survey)
+    chains = [t for t in tasks if isinstance(t, ChainTask)]
+    blocks = [t for t in tasks if not isinstance(t, ChainTask)]
+    run_search(chains[0])            # load the kernels
+    run_search(blocks[0])
+    print(f"# completeness check of N = {args.n}, (12,6) JKR, default effort: {len(tasks)} tasks")
+    print(f"{'kind':24s} {'tasks':>6s} {'trials':>8s} {'1 process s':>12s} {'us/trial':>9s}")
+    for kind, group, trials in (("basin-hopping chains", chains, sum(t.hopping.steps for t in chains)),
+                                ("random-quench blocks", blocks, sum(t.runs for t in blocks))):
+        start = time.perf_counter()
+        for task in group:
+            run_search(task)
+        wall = time.perf_counter() - start
+        print(f"{kind:24s} {len(group):6d} {trials:8d} {wall:12.2f} {wall / trials * 1e6:9.0f}")
+    start = time.perf_counter()
+    with Pool(args.workers) as pool:
+        spans = list(pool.map(timed_search, tasks))
+    wall = time.perf_counter() - start
+    print(f"\nmap of the {len(tasks)} tasks on {args.workers} workers: {wall:.2f} s wall")
+    begun = start - EPOCH
+    for pid in sorted({p for p, _, _ in spans}):
+        mine = [(a - begun, b - begun) for p, a, b in spans if p == pid]
+        busy = sum(b - a for a, b in mine)
+        print(f"  worker {pid}: {len(mine)} tasks, busy {busy:.2f} s, first start {min(a for a, _ in mine):.3f} s, "
+              f"last end {max(b for _, b in mine):.2f} s")
+    catalog = read_catalog(SHIPPED)
+    start = time.perf_counter()
+    run_completeness(catalog, catalog.at(args.n), hopping, args.workers, survey=survey)
+    print(f"run_completeness (plan, map, merge) on {args.workers} workers: {time.perf_counter() - start:.2f} s")
+
+
+if __name__ == "__main__":
+    main()
