@@ -1,10 +1,11 @@
 """Parallel efficiency: the work of each parallel command on 1 and on K workers, and the speed-up.
 
-    python benchmarks/parallel.py [--workers 2] [--runs 100000]
+    python benchmarks/parallel.py [--workers 2] [--runs 100000] [--repeat 3]
 
 Each row calls, in this process, the function its command calls (on a fresh copy of the
 shipped (12,6) JKR catalogue, read before the clock starts), once with 1 worker and once with
-K, after a short warm-up run (numba's kernels loaded); the time includes starting the worker
+K, after a short warm-up run (numba's kernels loaded), `repeat` times alternately, the best of
+each reported (this shared machine's timings scatter by 10-20 %); the time includes starting the worker
 pool, not reading or writing the file nor the interpreter's start (those cost the same on any
 number of workers: the last lines time them for the largest shipped file).  Rows: the growth of
 N <= 8 (`build --no-complete`), the completeness check of N = 8 (`complete --n 8`), the
@@ -60,21 +61,25 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=os.cpu_count())
     ap.add_argument("--runs", type=int, default=100000)
+    ap.add_argument("--repeat", type=int, default=3, help="runs of each row; the best is reported")
     args = ap.parse_args()
     rows = []
     warm = dict(jobs(max(50, args.runs // 100)))
     for label, work in jobs(args.runs):
-        walls = []
-        for workers in (1, args.workers):
-            if not walls:
-                warm_label = next(k for k in warm if k.split(",")[0] == label.split(",")[0])
-                warm[warm_label](read_catalog(SHIPPED), 1)
-            catalog = read_catalog(SHIPPED)
-            start = time.perf_counter()
-            work(catalog, workers)
-            walls.append(time.perf_counter() - start)
-        rows.append((label, walls[0], walls[1], walls[0] / walls[1]))
-        print(f"  {label}: {walls[0]:.2f} s / {walls[1]:.2f} s", flush=True)
+        warm_label = next(k for k in warm if k.split(",")[0] == label.split(",")[0])
+        warm[warm_label](read_catalog(SHIPPED), 1)
+        walls = {1: [], args.workers: []}
+        for _ in range(args.repeat):
+            # alternating, so that a drift of the machine's speed hits both columns alike
+            for workers in (1, args.workers):
+                catalog = read_catalog(SHIPPED)
+                start = time.perf_counter()
+                work(catalog, workers)
+                walls[workers].append(time.perf_counter() - start)
+        one, many = min(walls[1]), min(walls[args.workers])
+        rows.append((label, one, many, one / many))
+        print(f"  {label}: {one:.2f} s / {many:.2f} s (best of {args.repeat}; "
+              f"{max(walls[1]):.2f} / {max(walls[args.workers]):.2f} s at worst)", flush=True)
     start = time.perf_counter()
     catalog = read_catalog(SHIPPED)
     read_s = time.perf_counter() - start
