@@ -22,10 +22,8 @@ import numpy as np
 from numba import njit
 
 from landscape.energy import energy_gradient_pulled, energy_gradient_pulled_two
-from landscape.minimize import (CONVERGED, MAX_ITERATIONS, MEMORY, STALLED, _dot, _max_abs, biggest_step,
-                                finish_minimize, first_loop_step, memory_slot, second_loop_step)
-
-MAX_ESCAPES = 20   # lbfgs's max_escapes
+from landscape.minimize import (CONVERGED, MAX_ESCAPES, MAX_ITERATIONS, MEMORY, STALLED, _dot, _max_abs,
+                                biggest_step, finish_minimize, first_loop_step, memory_slot, second_loop_step)
 
 
 @njit(cache=True, inline="always")

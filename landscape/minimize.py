@@ -21,6 +21,7 @@ from landscape.hessian import hessian
 
 CONVERGED, MAX_ITERATIONS, STALLED = 0, 1, 2
 MEMORY = 8          # L-BFGS memory: curvature pairs kept
+MAX_ESCAPES = 20    # steps across an energy step at r_cut before L-BFGS gives up (STALLED)
 STATUS_NAMES = ("converged", "max_iterations", "stalled")
 
 
@@ -114,7 +115,6 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
     status = MAX_ITERATIONS
     it = 0
     escapes = 0
-    max_escapes = 20
     while it < max_iter:
         gmax = _max_abs(g)
         if gmax < gtol:
@@ -161,7 +161,7 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
             # keeps bouncing between the two sides is no minimum and stays STALLED.
             update_memory = False  # a secant pair across the step means nothing
             escapes += 1
-            if escapes > max_escapes:
+            if escapes > MAX_ESCAPES:
                 status = STALLED
                 break
             big = biggest_step(d)
