@@ -7,34 +7,24 @@ effort (basin-hopping chains and blocks of random quenches, as run_completeness 
 first every task in this process (seconds and microseconds per trial for each kind), then
 all of them through the worker pool, with each worker's busy time against the map's wall
 time (what the workers lose to waiting and to the tail) and what the parent adds around
-the map (run_completeness on a fresh copy of the catalogue).
+the map (run_completeness on a fresh copy of the catalogue).  The pooled tasks' classifiers carry
+the graph keys learned in the one-process pass, so their map is a little faster than
+run_completeness's, whose tasks learn them afresh.
 """
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import os
 import time
 
-from enumerate.completeness import plan_check, run_completeness, run_search
+from enumerate.completeness import plan_checks, run_completeness, run_search
 from landscape.basin import ChainTask
 from landscape.catalog import read_catalog
 from landscape.parallel import Pool
-from landscape.settings import HoppingSettings, QuenchSettings, SurveySettings
+from landscape.settings import HoppingSettings, SurveySettings
 
 SHIPPED = os.path.join(os.path.dirname(__file__), "..", "catalogs", "lj12-6_jkr.h5")
 EPOCH = time.perf_counter()
-
-
-def check_tasks(catalog, n: int, hopping: HoppingSettings, survey: SurveySettings) -> list:
-    """The tasks run_completeness sends for size n, in its order."""
-    tasks = []
-    for entry in catalog.at(n):
-        minima = len(entry.all_minima())
-        chains = dataclasses.replace(hopping, steps=survey.steps_for(minima, hopping.chains))
-        quench = QuenchSettings(packing=survey.packing, pull=hopping.pull)
-        tasks += plan_check(catalog, entry, chains, survey.quenches_for(minima), quench).tasks
-    return tasks
 
 
 def timed_search(task):
@@ -51,7 +41,7 @@ def main():
     args = ap.parse_args()
     hopping, survey = HoppingSettings(seed=1), SurveySettings()
     catalog = read_catalog(SHIPPED)
-    tasks = check_tasks(catalog, args.n, hopping, survey)
+    tasks = [t for plan in plan_checks(catalog, catalog.at(args.n), hopping, survey) for t in plan.tasks]
     chains = [t for t in tasks if isinstance(t, ChainTask)]
     blocks = [t for t in tasks if not isinstance(t, ChainTask)]
     run_search(chains[0])            # load the kernels

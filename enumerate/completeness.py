@@ -227,6 +227,19 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
     return CompositionCheck((entry.n_s, entry.n_l), record, list(new))
 
 
+def plan_checks(catalog: Catalog, entries: list[CompositionEntry], hopping: HoppingSettings,
+                survey: SurveySettings) -> list[CheckPlan]:
+    """The plan of each entry's check, with the budget `survey` gives it: hopping.steps replaced by
+    survey.steps_for, survey.quenches_for random quenches at survey.packing with hopping's pull."""
+    plans = []
+    for entry in entries:
+        minima = len(entry.all_minima())
+        chains = dataclasses.replace(hopping, steps=survey.steps_for(minima, hopping.chains))
+        quench = QuenchSettings(packing=survey.packing, pull=hopping.pull)
+        plans.append(plan_check(catalog, entry, chains, survey.quenches_for(minima), quench))
+    return plans
+
+
 def run_completeness(catalog: Catalog, entries: list[CompositionEntry], hopping: HoppingSettings,
                      workers: int = 1, progress: bool = False, survey: SurveySettings = SurveySettings(),
                      after_each=None) -> list[CompositionCheck]:
@@ -240,12 +253,7 @@ def run_completeness(catalog: Catalog, entries: list[CompositionEntry], hopping:
         from tqdm import tqdm
         bar = tqdm(total=len(entries), unit="composition", desc="completeness check", leave=False)
     records = []
-    plans = []
-    for entry in entries:
-        minima = len(entry.all_minima())
-        chains = dataclasses.replace(hopping, steps=survey.steps_for(minima, hopping.chains))
-        quench = QuenchSettings(packing=survey.packing, pull=hopping.pull)
-        plans.append(plan_check(catalog, entry, chains, survey.quenches_for(minima), quench))
+    plans = plan_checks(catalog, entries, hopping, survey)
     try:
         with Pool(workers) as pool:
             groups = pool.map_groups(run_search, [plan.tasks for plan in plans], chunksize=None)
