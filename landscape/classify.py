@@ -113,6 +113,9 @@ def label_of_key(key: np.ndarray, ordered_species: np.ndarray) -> str:
     return label
 
 
+# renumberings of one catalogued minimum entered into its look-up at most (graph_keys.relabelled_keys)
+RELABELLINGS_MAX = 720
+
 # the look-ups of the classifiers this process has received, by token (oldest dropped first)
 KNOWN_IN_PROCESS: dict = {}
 KNOWN_IN_PROCESS_MAX = 256
@@ -161,17 +164,22 @@ class Classifier:
 
     def known(self) -> known_minima.KnownMinima:
         """The index as arrays for the kernels (landscape.known_minima), made on first use from the
-        catalogued minima's positions (so in the process that holds them)."""
+        catalogued minima's positions (so in the process that holds them).  Each minimum enters
+        with the keys of all its renumberings (graph_keys.relabelled_keys), so a quench that
+        reaches it with its bubbles numbered otherwise is answered in the kernel too, in every
+        worker, instead of once per worker through pynauty."""
         known = self.__dict__.get("_known")
         if known is None:
-            from landscape.graph_keys import graph_key, pair_distances
+            from landscape.graph_keys import relabelled_keys
             keys, labels = [], []
             for m in self.index.items:
                 species = np.asarray(m.species, dtype=np.int64)
                 x = np.ascontiguousarray(m.positions, dtype=np.float64).ravel()
-                connected, key, order = graph_key(pair_distances(x), species, self.potential.r_inflection)
-                keys.append(key)
-                labels.append(label_of_key(key, species[order]))
+                renumbered = relabelled_keys(x, species, self.potential.r_inflection, RELABELLINGS_MAX)
+                # the key order puts the species first: S bubbles, then L
+                label = label_of_key(renumbered[0], np.sort(species))
+                keys.extend(renumbered)
+                labels.extend([label] * renumbered.shape[0])
             known = known_minima.KnownMinima(self.index, np.array(keys, dtype=np.uint8), labels)
             self.__dict__["_known"] = known
         return known

@@ -11,10 +11,11 @@ Why the key is exact: reordering the bubbles gives an isomorphic coloured graph,
 so the pynauty certificate of the reordered graph is the certificate of the
 original.  A classifier may therefore look the certificate up by key and call
 pynauty only for a key it has not met.  The ordering only decides how often
-keys repeat: it depends on the geometry, not on how the bubbles were numbered,
-so relabelled copies of one minimum share a key unless near-ties in the
-rounded sums (symmetry-equivalent bubbles) order them differently, which costs
-an extra pynauty call, never a wrong label.
+keys repeat: it depends on the geometry, and on how the bubbles were numbered
+only among bubbles that tie on every criterion (symmetry-equivalent ones), so
+a minimum has few keys, all of which `relabelled_keys` lists; a key missed
+(a rounded sum on a rounding boundary) costs an extra pynauty call, never a
+wrong label.
 """
 from __future__ import annotations
 
@@ -71,9 +72,8 @@ def _connected(adjacency):
 
 
 @njit(cache=True)
-def graph_key(r, species, r_contact):
-    """(connected, key (N*N,) uint8, order (N,)) of one configuration: r (N, N) pair distances,
-    r_contact (2, 2) contact distances per species pair.  key is the contact matrix in `order`."""
+def _order_criteria(r, species, r_contact):
+    """(adjacency (N, N) uint8, contact numbers (N,), sums of distances rounded to 1e-6 (N,) int64)."""
     N = species.shape[0]
     adjacency = np.zeros((N, N), dtype=np.uint8)
     degree = np.zeros(N, dtype=np.int64)
@@ -85,20 +85,87 @@ def graph_key(r, species, r_contact):
                 if r[i, j] < r_contact[species[i], species[j]]:
                     adjacency[i, j] = 1
                     degree[i] += 1
-    connected = _connected(adjacency)
-    # stable sorts from the least to the most significant criterion
-    order = np.arange(N)
     rounded = np.empty(N, dtype=np.int64)
     for i in range(N):
         rounded[i] = np.int64(np.round(total[i] * 1e6))
+    return adjacency, degree, rounded
+
+
+@njit(cache=True)
+def _key_order(species, degree, rounded):
+    """The bubbles in key order: stable sorts from the least to the most significant criterion."""
+    order = np.arange(species.shape[0])
     order = order[np.argsort(rounded[order], kind="mergesort")]
     order = order[np.argsort(degree[order], kind="mergesort")]
     order = order[np.argsort(species[order], kind="mergesort")]
+    return order
+
+
+@njit(cache=True)
+def _key_in_order(adjacency, order):
+    N = order.shape[0]
     key = np.empty(N * N, dtype=np.uint8)
     for a in range(N):
         for b in range(N):
             key[a * N + b] = adjacency[order[a], order[b]]
-    return connected, key, order
+    return key
+
+
+@njit(cache=True)
+def graph_key(r, species, r_contact):
+    """(connected, key (N*N,) uint8, order (N,)) of one configuration: r (N, N) pair distances,
+    r_contact (2, 2) contact distances per species pair.  key is the contact matrix in `order`."""
+    adjacency, degree, rounded = _order_criteria(r, species, r_contact)
+    order = _key_order(species, degree, rounded)
+    return _connected(adjacency), _key_in_order(adjacency, order), order
+
+
+@njit(cache=True)
+def relabelled_keys(x, species, r_contact, most):
+    """The graph keys of configuration x (2N,) under every numbering of its bubbles: (K, N*N)
+    uint8, row 0 graph_key's own.  A renumbering changes the key only through the last
+    criterion of the order, the stored order among bubbles that agree on species, contact
+    number and rounded sum of distances (a tie group), so the keys are the contact matrix
+    in each order that permutes bubbles within tie groups.  All are keys of one coloured graph
+    (the same certificate).  Where more than `most` such orders exist (large tie groups:
+    highly symmetric clusters), only row 0."""
+    N = species.shape[0]
+    adjacency, degree, rounded = _order_criteria(pair_distances(x), species, r_contact)
+    order = _key_order(species, degree, rounded)
+    # tie groups: runs of order[start[g]:start[g + 1]] agreeing on every criterion
+    start = [0]
+    for a in range(1, N):
+        i, j = order[a - 1], order[a]
+        if species[i] != species[j] or degree[i] != degree[j] or rounded[i] != rounded[j]:
+            start.append(a)
+    start.append(N)
+    count = 1
+    for g in range(len(start) - 1):
+        for k in range(2, start[g + 1] - start[g] + 1):
+            count *= k
+            if count > most:
+                return _key_in_order(adjacency, order).reshape(1, N * N)
+    keys = np.empty((count, N * N), dtype=np.uint8)
+    permuted = order.copy()
+    for t in range(count):
+        # t in mixed radix (group sizes' factorials), each digit a permutation in Lehmer code
+        rest = t
+        for g in range(len(start) - 1):
+            a, b = start[g], start[g + 1]
+            size = b - a
+            radix = 1
+            for k in range(2, size + 1):
+                radix *= k
+            code = rest % radix
+            rest //= radix
+            pool = list(order[a:b])
+            for pos in range(size):
+                radix //= size - pos
+                pick = code // radix
+                code %= radix
+                permuted[a + pos] = pool.pop(pick)
+        keys[t] = _key_in_order(adjacency, permuted)
+    return keys
 
 
 @njit(cache=True)

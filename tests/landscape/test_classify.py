@@ -5,7 +5,9 @@ import pytest
 from landscape.catalog import read_catalog
 from landscape.classify import KNOWN, LABELS, Classifier
 from landscape.composition import species_array
-from landscape.graph_keys import block_keys
+from landscape.energy import energy_gradient
+from landscape.graph_keys import block_keys, graph_key, pair_distances
+from landscape.known_minima import key_hash
 from landscape.labels import certificate
 from landscape.sampling import box_side
 
@@ -71,10 +73,16 @@ def test_copies_of_a_classifier_in_one_process_share_its_look_up():
     first, second = pickle.loads(blob), pickle.loads(blob)
     assert first.known() is second.known()
     assert pickle.loads(pickle.dumps(other)).known() is not first.known()
-    # the keys one copy learns (quenched minima whose key the catalogue's own geometry did not
-    # give) are the other's
-    species = species_array(3, 3)
+    # a key one copy learns is the other's: forget the key of a catalogued minimum, let the first
+    # copy meet the minimum again, and find the key back in the second copy's look-up
+    species = np.asarray(entry.clusters[0].species, dtype=np.int64)
+    x = entry.clusters[0].positions.ravel().copy()
+    _, key, _ = graph_key(pair_distances(x), species, catalog.potential.r_inflection)
+    shared = first.known()
+    kept = shared.slot_hash != key_hash(key)
+    shared.slot_hash, shared.slot_keys, shared.slot_cert = (shared.slot_hash[kept], shared.slot_keys[kept],
+                                                             shared.slot_cert[kept])
     slots = len(second.known().slot_hash)
-    starts = np.random.default_rng(5).uniform(0.0, box_side(species, catalog.potential, 0.3), (2000, 12))
-    first.classify_block(*first.quench(starts, species, 0.02), species)
-    assert len(second.known().slot_hash) > slots
+    u = energy_gradient(x, species, *catalog.potential.tables(), np.empty_like(x))
+    assert first.classify(x, u, 0.0, species).kind == KNOWN
+    assert len(second.known().slot_hash) == slots + 1

@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 
 from landscape.batch_minimize import quench_batch
-from landscape.graph_keys import block_keys, fingerprint_of, pair_distances
+from landscape.graph_keys import block_keys, fingerprint_of, graph_key, pair_distances, relabelled_keys
+from landscape.labels import certificate
 from landscape.potential import Potential
 
 
@@ -64,3 +65,39 @@ def test_a_fingerprint_sorts_nan_last_as_numpy_does():
     kinds = species[iu] + species[ju]
     expected = np.concatenate([np.sort(r[iu, ju][kinds == k]) for k in range(3)])
     assert np.array_equal(fingerprint_of(r, species), expected, equal_nan=True)
+
+
+def _renumbered(x, perm):
+    """x (2N,) with bubble perm[a] moved to place a."""
+    return x.reshape(-1, 2)[perm].ravel()
+
+
+@pytest.mark.parametrize("n_s, n_l", [(3, 3), (4, 4), (0, 7)])
+def test_every_renumbering_gives_one_of_the_relabelled_keys(n_s, n_l):
+    potential = Potential()
+    species = np.array([0] * n_s + [1] * n_l, dtype=np.int64)
+    xs = _configurations(potential, species, 60, seed=n_l)
+    rng = np.random.default_rng(7)
+    for x in xs:
+        keys = {k.tobytes() for k in relabelled_keys(x, species, potential.r_inflection, 10**6)}
+        assert relabelled_keys(x, species, potential.r_inflection, 10**6)[0].tobytes() == \
+            graph_key(pair_distances(x), species, potential.r_inflection)[1].tobytes()
+        for _ in range(20):
+            # a renumbering within each species keeps the species vector
+            perm = np.concatenate([rng.permutation(np.nonzero(species == s)[0]) for s in (0, 1)])
+            _, key, _ = graph_key(pair_distances(_renumbered(x, perm)), species, potential.r_inflection)
+            assert key.tobytes() in keys
+
+
+def test_relabelled_keys_are_one_coloured_graph_and_capped():
+    # the 3 x 3 square lattice: the centre, four edge and four corner bubbles tie within their kinds
+    species = np.ones(9, dtype=np.int64)
+    lattice = np.array([[i % 3, i // 3] for i in range(9)], dtype=float).ravel()   # sides in contact
+    r_contact = Potential().r_inflection
+    keys = relabelled_keys(lattice, species, r_contact, 10**6)
+    assert keys.shape[0] == 4 * 3 * 2 * 4 * 3 * 2       # 4! orders of the edges x 4! of the corners
+    ordered = np.sort(species)
+    labels = {certificate(k.reshape(9, 9).astype(bool), ordered) for k in keys}
+    assert len(labels) == 1
+    assert len({k.tobytes() for k in keys}) > 1            # not every renumbering is a symmetry
+    assert relabelled_keys(lattice, species, r_contact, 575).shape[0] == 1
