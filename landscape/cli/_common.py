@@ -130,13 +130,13 @@ COMPLETE_HEADERS = ["N", "composition", "minima", "bh_reached", "q_reached", "ne
                     "bh_last_new", "q_last_new", "bh_tail", "q_tail"]
 
 
-def completeness_rows(entries, checks) -> list[list]:
-    """One row per check: minima before it, catalogued minima each search reached and neither did,
-    minima each added, the trial of each search's last first-reach (bh: step per chain), and
-    the distinct minima each first reached in the last fifth of its trials (tail)."""
+def completeness_rows(entries, records) -> list[list]:
+    """One row per check record: minima before it, catalogued minima each search reached and
+    neither did, minima each added, the trial of each search's last first-reach (bh: step per
+    chain), and the distinct minima each first reached in the last fifth of its trials (tail)."""
     from enumerate.completeness import tail_of_curve
     rows = []
-    for e, r in zip(entries, (c.record for c in checks)):
+    for e, r in zip(entries, records):
         q = bool(r["quench_runs"])
         rows.append([e.n, e.name, r["minima_before"], r["visited_catalogued_minima"],
                      r.get("quench_visited_catalogued_minima", "-"), r.get("catalogued_reached_by_neither", "-"),

@@ -31,7 +31,7 @@ def run(args) -> int:
 
 def completeness_report(entries, checks, hopping, survey) -> str:
     """The table of a check, the catalogued clusters basin hopping missed, and the legend."""
-    lines = [format_table(COMPLETE_HEADERS, completeness_rows(entries, checks))]
+    lines = [format_table(COMPLETE_HEADERS, completeness_rows(entries, [c.record for c in checks]))]
     for e, c in zip(entries, checks):
         if c.record["unvisited_clusters"]:
             lines.append(f"{e.name}: catalogued clusters basin hopping did not visit: {c.record['unvisited_clusters']}")

@@ -1,18 +1,33 @@
 """clusters counts: the number of clusters per N and composition, by contact class."""
 from __future__ import annotations
 
-from landscape.cli._common import counts_table
+from landscape.cli._common import COMPLETE_HEADERS, completeness_rows, counts_table, format_table
 
 
 def add_arguments(p):
     p.add_argument("catalog", help="catalogue file (.h5)")
+    p.add_argument("--checks", action="store_true",
+                   help="also the evidence of the latest completeness check stored with each composition "
+                        "(the table 'clusters complete' prints when it runs)")
 
 
 def run(args) -> int:
+    from enumerate.completeness import latest_curves
     from landscape.catalog import read_catalog
 
     catalog = read_catalog(args.catalog)
     p = catalog.potential
     print(f"# {args.catalog}: LJ({p.m:g},{p.n:g}) {p.mixing} mixing, ratio {p.ratio:g}, cutoff {p.cutoff:g} sigma_ij")
     print(counts_table(catalog))
+    if args.checks:
+        checked = [(e, latest_curves(e)) for n in catalog.levels() for e in catalog.at(n)]
+        checked = [(e, r) for e, r in checked if r]
+        if not checked:
+            print("\n# no completeness check stored; run 'clusters complete' (or a build with --complete)")
+            return 0
+        print(f"\n# the latest completeness check of each of {len(checked)} compositions "
+              "(columns as 'clusters complete' prints them: minima = catalogued minima before that check; "
+              "*_last_new = the trial of each search's last first reach of a minimum, basin hopping's a step "
+              "within a chain; *_tail = minima first reached in the last fifth of the trials)")
+        print(format_table(COMPLETE_HEADERS, completeness_rows([e for e, _ in checked], [r for _, r in checked])))
     return 0

@@ -41,6 +41,29 @@ def test_counts_show_paper_numbers(capsys):
     assert counts_rows(out)["3S3L"][0] == 28
 
 
+def test_counts_show_the_stored_checks(capsys, tmp_path):
+    from enumerate.completeness import latest_curves
+    from landscape.catalog import read_catalog
+    code, out, _ = run(capsys, "counts", SHIPPED_12_6, "--checks")
+    assert code == 0
+    rows = {}
+    for line in out.split("# the latest completeness check")[1].splitlines():
+        parts = line.split()
+        if len(parts) == 12 and parts[0].isdigit():
+            rows[parts[1]] = parts
+    catalog = read_catalog(SHIPPED_12_6)
+    checked = {e.name: latest_curves(e) for e in catalog.entries.values() if latest_curves(e)}
+    assert checked and set(rows) == set(checked)
+    for name, record in checked.items():
+        assert int(rows[name][2]) == record["minima_before"]
+        assert rows[name][8] == f"{record['last_new_step']}/{record['bh_steps']}"
+    # a catalogue without checks says so
+    small = tmp_path / "small.h5"
+    run(capsys, "build", "--nmax", "3", "--out", str(small), "--workers", "1", "--quiet")
+    code, out, _ = run(capsys, "counts", str(small), "--checks")
+    assert code == 0 and "no completeness check stored" in out
+
+
 def test_query_json(capsys):
     code, out, _ = run(capsys, "query", SHIPPED_12_6, "--composition", "3S3L", "--format", "json")
     records = json.loads(out)
