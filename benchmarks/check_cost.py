@@ -10,6 +10,10 @@ time (what the workers lose to waiting and to the tail) and what the parent adds
 the map (run_completeness on a fresh copy of the catalogue).  The pooled tasks' classifiers carry
 the graph keys learned in the one-process pass, so their map is a little faster than
 run_completeness's, whose tasks learn them afresh.
+
+'minimisation alone' is the floor under the check: the random quenches' own starts through
+the block minimiser, and for each chain as many quenches of Gaussian moves (the chain's step
+size) of its start cluster as it has steps, with nothing classified, looked up or accepted.
 """
 from __future__ import annotations
 
@@ -17,10 +21,15 @@ import argparse
 import os
 import time
 
+import numpy as np
+from numba import njit
+
 from enumerate.completeness import plan_checks, run_completeness, run_search
 from landscape.basin import ChainTask
 from landscape.catalog import read_catalog
+from landscape.minimize import quench
 from landscape.parallel import Pool
+from landscape.sampling import block_starts
 from landscape.settings import HoppingSettings, SurveySettings
 
 SHIPPED = os.path.join(os.path.dirname(__file__), "..", "catalogs", "lj12-6_jkr.h5")
@@ -32,6 +41,29 @@ def timed_search(task):
     start = time.perf_counter() - EPOCH
     run_search(task)
     return os.getpid(), start, time.perf_counter() - EPOCH
+
+
+@njit(cache=True)
+def quench_each(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull):
+    """minimize.quench on every row of starts (K, 2N), one at a time as a chain's steps are."""
+    for k in range(starts.shape[0]):
+        quench(starts[k], species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull)
+
+
+def minimise_only(task) -> int:
+    """The task's minimisations without the rest of its trials (module docstring); its trials."""
+    m = task.classifier.minimiser
+    tables = task.classifier.potential.tables()
+    if isinstance(task, ChainTask):
+        hopping = task.hopping
+        rng = np.random.default_rng(task.chain)
+        x = np.ascontiguousarray(task.start_positions, dtype=np.float64).ravel()
+        starts = x + rng.normal(0.0, hopping.step_size, (hopping.steps, x.shape[0]))
+        quench_each(starts, np.asarray(task.species, dtype=np.int64), *tables, m.gradient_tol, m.max_iterations,
+                    m.max_step, hopping.pull)
+        return hopping.steps
+    task.classifier.quench(block_starts(task), task.species, task.quench.pull)
+    return task.runs
 
 
 def main():
@@ -53,6 +85,15 @@ def main():
         start = time.perf_counter()
         for task in group:
             run_search(task)
+        wall = time.perf_counter() - start
+        print(f"{kind:24s} {len(group):6d} {trials:8d} {wall:12.2f} {wall / trials * 1e6:9.0f}")
+    minimise_only(chains[0])
+    minimise_only(blocks[0])
+    print("\nminimisation alone (nothing classified, looked up or accepted)")
+    print(f"{'kind':24s} {'tasks':>6s} {'trials':>8s} {'1 process s':>12s} {'us/trial':>9s}")
+    for kind, group in (("basin-hopping moves", chains), ("random-quench starts", blocks)):
+        start = time.perf_counter()
+        trials = sum(minimise_only(task) for task in group)
         wall = time.perf_counter() - start
         print(f"{kind:24s} {len(group):6d} {trials:8d} {wall:12.2f} {wall / trials * 1e6:9.0f}")
     start = time.perf_counter()

@@ -7,7 +7,10 @@ shipped (12,6) JKR catalogue, read before the clock starts), once with 1 worker 
 K, after a short warm-up run (numba's kernels loaded), `repeat` times alternately, the best of
 each reported (this shared machine's timings scatter by 10-20 %); the time includes starting the worker
 pool, not reading or writing the file nor the interpreter's start (those cost the same on any
-number of workers: the last lines time them for the largest shipped file).  Rows: the growth of
+number of workers: the last lines time them for the largest shipped file).  'side by side': the
+1-worker run in K independent processes at once (no pool, no shared work), the slowest of them;
+'ceiling' = K x (1 worker) / (side by side) is the speed-up K workers could reach if the pool cost
+nothing: what the machine itself loses when K cores run at once (K / ceiling - 1 of each core).  Rows: the growth of
 N <= 8 (`build --no-complete`), the completeness check of N = 8 (`complete --n 8`), the
 transition states of N = 6 (`connect --n 6`), and 3S3L samples by quench, basin hopping,
 equilibrium Langevin and protocol 1 (`sample`).  The issue's target: a speed-up of at least 1.8
@@ -16,6 +19,7 @@ on 2 workers for every run over a few seconds.
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
 import tempfile
 import time
@@ -57,6 +61,22 @@ def jobs(runs: int) -> list:
     ]
 
 
+def _alone(args):
+    """One whole 1-worker run of the row `label` in this (forked) process: its wall time."""
+    label, runs = args
+    work = dict(jobs(runs))[label]
+    catalog = read_catalog(SHIPPED)
+    start = time.perf_counter()
+    work(catalog, 1)
+    return time.perf_counter() - start
+
+
+def side_by_side(label: str, runs: int, k: int) -> float:
+    """The slowest of k independent 1-worker runs of a row started together."""
+    with multiprocessing.get_context("fork").Pool(k) as pool:
+        return max(pool.map(_alone, [(label, runs)] * k, chunksize=1))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=os.cpu_count())
@@ -68,18 +88,20 @@ def main():
     for label, work in jobs(args.runs):
         warm_label = next(k for k in warm if k.split(",")[0] == label.split(",")[0])
         warm[warm_label](read_catalog(SHIPPED), 1)
-        walls = {1: [], args.workers: []}
+        walls = {1: [], args.workers: [], "side": []}
         for _ in range(args.repeat):
-            # alternating, so that a drift of the machine's speed hits both columns alike
+            # alternating, so that a drift of the machine's speed hits all columns alike
             for workers in (1, args.workers):
                 catalog = read_catalog(SHIPPED)
                 start = time.perf_counter()
                 work(catalog, workers)
                 walls[workers].append(time.perf_counter() - start)
-        one, many = min(walls[1]), min(walls[args.workers])
-        rows.append((label, one, many, one / many))
-        print(f"  {label}: {one:.2f} s / {many:.2f} s (best of {args.repeat}; "
-              f"{max(walls[1]):.2f} / {max(walls[args.workers]):.2f} s at worst)", flush=True)
+            walls["side"].append(side_by_side(label, args.runs, args.workers))
+        one, many, side = min(walls[1]), min(walls[args.workers]), min(walls["side"])
+        rows.append((label, one, many, one / many, side, args.workers * one / side))
+        print(f"  {label}: {one:.2f} s / {many:.2f} s / side by side {side:.2f} s (best of {args.repeat}; "
+              f"{max(walls[1]):.2f} / {max(walls[args.workers]):.2f} / {max(walls['side']):.2f} s at worst)",
+              flush=True)
     start = time.perf_counter()
     catalog = read_catalog(SHIPPED)
     read_s = time.perf_counter() - start
@@ -88,9 +110,10 @@ def main():
         write_catalog(catalog, os.path.join(tmp, "copy.h5"))
         write_s = time.perf_counter() - start
     print(f"# parallel efficiency, (12,6) JKR, 1 and {args.workers} workers, {os.cpu_count()} cores")
-    print(f"{'command':<40} {'1 worker s':>11} {f'{args.workers} workers s':>12} {'speed-up':>9}")
-    for label, one, many, ratio in rows:
-        print(f"{label:<40} {one:11.2f} {many:12.2f} {ratio:9.2f}")
+    print(f"{'command':<40} {'1 worker s':>11} {f'{args.workers} workers s':>12} {'speed-up':>9} "
+          f"{'side by side s':>15} {'ceiling':>8}")
+    for label, one, many, ratio, side, ceiling in rows:
+        print(f"{label:<40} {one:11.2f} {many:12.2f} {ratio:9.2f} {side:15.2f} {ceiling:8.2f}")
     print(f"reading {os.path.basename(SHIPPED)}: {read_s:.2f} s; writing it: {write_s:.2f} s "
           "(once per command, on any number of workers)")
 

@@ -111,12 +111,16 @@ class QuenchBlock:
     quench: QuenchSettings
 
 
-def quench_outcomes(task: QuenchBlock) -> list:
-    """Worker: the classification Outcome of each run of the block, in run order."""
+def block_starts(task: QuenchBlock) -> np.ndarray:
+    """The block's uniform random starts (runs, 2N), drawn from its own seed."""
     rng = np.random.default_rng(np.random.SeedSequence(task.seed).spawn(task.n_blocks)[task.block])
     side = box_side(task.species, task.classifier.potential, task.quench.packing)
-    starts = rng.uniform(0.0, side, (task.runs, 2 * task.species.shape[0]))
-    xs, us, gs = task.classifier.quench(starts, task.species, task.quench.pull)
+    return rng.uniform(0.0, side, (task.runs, 2 * task.species.shape[0]))
+
+
+def quench_outcomes(task: QuenchBlock) -> list:
+    """Worker: the classification Outcome of each run of the block, in run order."""
+    xs, us, gs = task.classifier.quench(block_starts(task), task.species, task.quench.pull)
     return task.classifier.classify_block(xs, us, gs, task.species)
 
 
