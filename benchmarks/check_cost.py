@@ -11,7 +11,7 @@ the map (run_completeness on a fresh copy of the catalogue).  The pooled tasks' 
 the graph keys learned in the one-process pass, so their map is a little faster than
 run_completeness's, whose tasks learn them afresh.
 
-'minimisation alone' is the floor under the check: the random quenches' own starts through
+'minimisation alone' (and its share of the whole) is the floor under the check: the random quenches' own starts through
 the block minimiser, and for each chain as many quenches of Gaussian moves (the chain's step
 size) of its start cluster as it has steps, with nothing classified, looked up or accepted.
 """
@@ -78,24 +78,25 @@ def main():
     blocks = [t for t in tasks if not isinstance(t, ChainTask)]
     run_search(chains[0])            # load the kernels
     run_search(blocks[0])
-    print(f"# completeness check of N = {args.n}, (12,6) JKR, default effort: {len(tasks)} tasks")
-    print(f"{'kind':24s} {'tasks':>6s} {'trials':>8s} {'1 process s':>12s} {'us/trial':>9s}")
-    for kind, group, trials in (("basin-hopping chains", chains, sum(t.hopping.steps for t in chains)),
-                                ("random-quench blocks", blocks, sum(t.runs for t in blocks))):
-        start = time.perf_counter()
-        for task in group:
-            run_search(task)
-        wall = time.perf_counter() - start
-        print(f"{kind:24s} {len(group):6d} {trials:8d} {wall:12.2f} {wall / trials * 1e6:9.0f}")
     minimise_only(chains[0])
     minimise_only(blocks[0])
-    print("\nminimisation alone (nothing classified, looked up or accepted)")
-    print(f"{'kind':24s} {'tasks':>6s} {'trials':>8s} {'1 process s':>12s} {'us/trial':>9s}")
-    for kind, group in (("basin-hopping moves", chains), ("random-quench starts", blocks)):
-        start = time.perf_counter()
-        trials = sum(minimise_only(task) for task in group)
-        wall = time.perf_counter() - start
-        print(f"{kind:24s} {len(group):6d} {trials:8d} {wall:12.2f} {wall / trials * 1e6:9.0f}")
+    # each task whole, then its minimisations alone, task after task: a drift of this shared
+    # machine's speed hits both columns alike
+    print(f"# completeness check of N = {args.n}, (12,6) JKR, default effort: {len(tasks)} tasks")
+    print(f"{'kind':24s} {'tasks':>6s} {'trials':>8s} {'1 process s':>12s} {'us/trial':>9s} "
+          f"{'minimisation alone s':>21s} {'us/trial':>9s} {'share':>6s}")
+    for kind, group in (("basin-hopping chains", chains), ("random-quench blocks", blocks)):
+        whole = alone = 0.0
+        trials = 0
+        for task in group:
+            start = time.perf_counter()
+            run_search(task)
+            middle = time.perf_counter()
+            trials += minimise_only(task)
+            whole += middle - start
+            alone += time.perf_counter() - middle
+        print(f"{kind:24s} {len(group):6d} {trials:8d} {whole:12.2f} {whole / trials * 1e6:9.0f} "
+              f"{alone:21.2f} {alone / trials * 1e6:9.0f} {alone / whole:6.2f}")
     start = time.perf_counter()
     with Pool(args.workers) as pool:
         spans = list(pool.map(timed_search, tasks))
