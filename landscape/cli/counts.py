@@ -12,7 +12,6 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from enumerate.completeness import latest_curves
     from landscape.catalog import read_catalog
 
     catalog = read_catalog(args.catalog)
@@ -20,6 +19,7 @@ def run(args) -> int:
     print(f"# {args.catalog}: LJ({p.m:g},{p.n:g}) {p.mixing} mixing, ratio {p.ratio:g}, cutoff {p.cutoff:g} sigma_ij")
     print(counts_table(catalog))
     if args.checks:
+        from enumerate.completeness import latest_curves   # the kernels' modules only when asked
         checked = [(e, latest_curves(e)) for n in catalog.levels() for e in catalog.at(n)]
         checked = [(e, r) for e, r in checked if r]
         if not checked:
