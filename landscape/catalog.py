@@ -52,6 +52,17 @@ INDEX_RULE = "1, 2, ... by ascending U/N (rounded to 1e-9), ties by certificate"
 _STR = h5py.string_dtype()
 
 
+def _read_array(group: h5py.Group, name: str) -> np.ndarray:
+    """The whole dataset `name` of group; KeyError if there is none.  Through h5py's low-level
+    read: a catalogue holds thousands of small datasets, and the high-level one's overhead per
+    dataset is three times this one's (the same array)."""
+    dataset = h5py.h5d.open(group.id, name.encode())
+    out = np.empty(dataset.shape, dtype=dataset.dtype)
+    if out.size:
+        dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
+    return out
+
+
 def _put_text(group: h5py.Group, name: str, texts: list[str]) -> None:
     """ASCII strings as one fixed-width array: variable-length strings cost each dataset a
     heap of its own, most of the file for a catalogue of many small compositions."""
@@ -130,10 +141,10 @@ def _read_sample(name: str, group: h5py.Group) -> Sample:
         n_not_placed = int(parameters.get("runs_not_placed", 0))
         n_unstable -= n_not_placed
     return Sample(name=name, protocol=_text(a["protocol"]), parameters=parameters,
-                  seed=int(a["seed"]), runs=int(a["runs"]), counts=group["count"][()],
+                  seed=int(a["seed"]), runs=int(a["runs"]), counts=_read_array(group, "count"),
                   n_unstable=n_unstable, n_fragmented=int(a["n_fragmented"]),
-                  n_unknown=int(a["n_unknown"]), unknown_positions=group["unknown_positions"][()],
-                  unknown_certificates=[_text(c) for c in group["unknown_certificates"][()]],
+                  n_unknown=int(a["n_unknown"]), unknown_positions=_read_array(group, "unknown_positions"),
+                  unknown_certificates=[_text(c) for c in _read_array(group, "unknown_certificates")],
                   created=_text(a["created"]), n_not_placed=n_not_placed)
 
 
@@ -162,7 +173,7 @@ def _write_transition_states(group: h5py.Group, entry) -> None:
 
 
 def _read_transition_states(group: h5py.Group):
-    d = {k: obj[()] for k, obj in group.items() if isinstance(obj, h5py.Dataset)}
+    d = {name: _read_array(group, name) for name in group}     # it holds datasets only
     # each column converted once (as in _read_minima), then split into transition states
     positions, species = d["positions"].astype(float), d["species"].astype(np.int64)
     eigenvalues = d["hessian_eigenvalues"].astype(float)
@@ -266,10 +277,10 @@ def _load_minima(where: str, group, n: int, n_s: int) -> dict:
         raise InputError(f"{where} is not a group")
     d = {}
     for name in _MINIMA_SHAPES:
-        obj = group.get(name)
-        if not isinstance(obj, h5py.Dataset):
-            raise InputError(f"{where} lacks dataset {name!r}")
-        d[name] = obj[()]
+        try:
+            d[name] = _read_array(group, name)
+        except KeyError:
+            raise InputError(f"{where} lacks dataset {name!r}") from None
     K = d["index"].shape[0] if d["index"].ndim == 1 else -1
     sizes = {"K": K, "N": n, "2N": 2 * n}
     for name, shape in _MINIMA_SHAPES.items():
