@@ -8,7 +8,8 @@ def add_arguments(p):
     p.add_argument("catalog", help="catalogue file (.h5)")
     p.add_argument("--checks", action="store_true",
                    help="also the evidence of the latest completeness check stored with each composition "
-                        "(the table 'clusters complete' prints when it runs)")
+                        "(the table 'clusters complete' prints when it runs; checks stored before saturation "
+                        "curves existed are named, not tabulated)")
 
 
 def run(args) -> int:
@@ -20,10 +21,16 @@ def run(args) -> int:
     print(counts_table(catalog))
     if args.checks:
         from enumerate.completeness import latest_curves   # the kernels' modules only when asked
-        checked = [(e, latest_curves(e)) for n in catalog.levels() for e in catalog.at(n)]
+        entries = [e for n in catalog.levels() for e in catalog.at(n)]
+        checked = [(e, latest_curves(e)) for e in entries]
         checked = [(e, r) for e, r in checked if r]
+        older = [e.name for e in entries if e.completeness and not latest_curves(e)]
+        if older:
+            print(f"\n# {len(older)} compositions hold only checks from before saturation curves were "
+                  f"stored (basin hopping alone), not shown: {' '.join(older)}")
         if not checked:
-            print("\n# no completeness check stored; run 'clusters complete' (or a build with --complete)")
+            print("\n# no completeness check with saturation curves stored; run 'clusters complete' "
+                  "(or a build with --complete)")
             return 0
         print(f"\n# the latest completeness check of each of {len(checked)} compositions "
               "(columns as 'clusters complete' prints them: minima = catalogued minima before that check; "

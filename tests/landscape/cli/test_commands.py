@@ -61,7 +61,11 @@ def test_counts_show_the_stored_checks(capsys, tmp_path):
     small = tmp_path / "small.h5"
     run(capsys, "build", "--nmax", "3", "--out", str(small), "--workers", "1", "--quiet")
     code, out, _ = run(capsys, "counts", str(small), "--checks")
-    assert code == 0 and "no completeness check stored" in out
+    assert code == 0 and "no completeness check with saturation curves stored" in out
+    # the shipped N <= 7 checks (basin hopping alone, before curves were stored) are named only
+    older = {e.name for e in catalog.entries.values() if e.completeness and not latest_curves(e)}
+    _, out, _ = run(capsys, "counts", SHIPPED_12_6, "--checks")
+    assert older and set(out.split("not shown:")[1].splitlines()[0].split()) == older
 
 
 def test_query_json(capsys):
