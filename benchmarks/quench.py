@@ -8,7 +8,9 @@ max|grad| < 1e-10), 'sample' the whole quench protocol with classification
 kernels (a one-off per process, about a second).  Two cores: two worker processes on
 independent halves, wall time.  If pele is importable, its compiled L-BFGS
 on the BLJCut potential (3D, starts with z = 0, so it stays in the plane) is
-timed on the same starts (both compositions) and the ratios printed.
+timed on the same starts (both compositions) and the ratios printed; the kernel, the
+samples and pele take turns in each of the three rounds whose best is reported, so that a
+drift of this machine's speed hits them alike.
 """
 from __future__ import annotations
 
@@ -35,14 +37,15 @@ def starts_for(n_s, n_l, potential, runs, seed=0):
 REPEATS = 3   # every rate is the best of three runs: this shared machine's timings scatter by ~20 %
 
 
-def kernel_rate(potential, species, starts, pull=0.0):
+def kernel_quencher(potential, species, starts, pull=0.0):
+    """A function that quenches `starts` once with the kernel: (per second, share converged)."""
     quench_batch(starts[:4], species, *potential.tables(), 1e-10, 10000, 0.1, pull)   # compile / load
-    best = 0.0
-    for _ in range(REPEATS):
+
+    def once():
         t = time.perf_counter()
         _, _, g, _ = quench_batch(starts, species, *potential.tables(), 1e-10, 10000, 0.1, pull)
-        best = max(best, len(starts) / (time.perf_counter() - t))
-    return best, float(np.mean(g < 1e-10))
+        return len(starts) / (time.perf_counter() - t), float(np.mean(g < 1e-10))
+    return once
 
 
 def _half(args):
@@ -64,7 +67,24 @@ def kernel_rate_two_cores(potential, species, starts):
         return best
 
 
-def pele_rate(potential, species, starts):
+def sample_quencher(entry, potential, settings, runs, workers):
+    """A function that runs a `runs`-run classified quench sample once on `workers` cores:
+    (per second, runs classified)."""
+    # the kernels' first call in a process loads them from numba's cache (about a second,
+    # once per process): a small sample of another seed first, so that the rate is the rate
+    sample_quench(entry, potential, settings, 500, 2, "warm-up", workers=1)
+
+    def once():
+        LABELS.clear()            # each run starts with no certificate met (a worker inherits the table)
+        t = time.perf_counter()
+        sample = sample_quench(entry, potential, settings, runs, 1, "bench", workers=workers)
+        return runs / (time.perf_counter() - t), sample.classified
+    return once
+
+
+def pele_quencher(potential, species, starts):
+    """A function that quenches `starts` once with pele (per second, share converged), or None and
+    why not."""
     try:
         from pele.potentials import BLJCut
         from pele.optimize import LBFGS_CPP
@@ -81,15 +101,25 @@ def pele_rate(potential, species, starts):
     for x in starts:
         p = x.reshape(-1, 2)[order]
         xs3.append(np.column_stack([p, np.zeros(len(p))]).ravel())
-    best = 0.0
-    for _ in range(REPEATS):
+
+    def once():
         t = time.perf_counter()
-        converged = 0
-        for x in xs3:
-            res = LBFGS_CPP(x, pot, tol=1e-6).run(10000)
-            converged += bool(res.success)
-        best = max(best, len(xs3) / (time.perf_counter() - t))
-    return best, f"converged {converged / len(xs3):.3f} (pele's test: rms grad < 1e-6)"
+        converged = sum(bool(LBFGS_CPP(x, pot, tol=1e-6).run(10000).success) for x in xs3)
+        return len(xs3) / (time.perf_counter() - t), converged / len(xs3)
+    return once, "pele's test: rms grad < 1e-6"
+
+
+def best_alternating(*quenchers):
+    """The best rate of each quencher over REPEATS rounds, the quenchers taking turns in each
+    round, so that a drift of the machine's speed hits them alike (and their ratio less);
+    with the share converged of each one's last run."""
+    best = [0.0] * len(quenchers)
+    converged = [0.0] * len(quenchers)
+    for _ in range(REPEATS):
+        for k, once in enumerate(quenchers):
+            rate, converged[k] = once()
+            best[k] = max(best[k], rate)
+    return best, converged
 
 
 def main():
@@ -101,28 +131,27 @@ def main():
     rows = []
     for n_s, n_l in ((3, 3), (3, 4)):
         species, starts = starts_for(n_s, n_l, potential, args.runs)
-        one, conv = kernel_rate(potential, species, starts)
+        catalog = read_catalog(f"catalogs/{potential.name()}.h5")
+        entry = catalog.entries[(n_s, n_l)]
+        kernel = kernel_quencher(potential, species, starts)
+        samples = [sample_quencher(entry, potential, catalog.settings, args.runs // 2, w) for w in (1, 2)]
+        pele, note = pele_quencher(potential, species, starts[: max(2000, args.runs // 10)])
+        (one, sampled_one, sampled_two, *pele_best), (conv, classified, _, *pele_conv) = best_alternating(
+            kernel, *samples, *([pele] if pele else []))
+        pele_rate = pele_best[0] if pele else None
+        if pele:
+            note = f"converged {pele_conv[0]:.3f} ({note})"
         two = kernel_rate_two_cores(potential, species, starts)
         rows.append((f"{n_s}S{n_l}L", "kernel, 1 core", one, f"converged {conv:.4f} (max|grad| < 1e-10)"))
         rows.append((f"{n_s}S{n_l}L", "kernel, 2 cores", two, ""))
-        catalog = read_catalog(f"catalogs/{potential.name()}.h5")
-        entry = catalog.entries[(n_s, n_l)]
-        # the kernels' first call in a process loads them from numba's cache (about a second,
-        # once per process): a small sample of another seed first, so that the rate is the rate
-        sample_quench(entry, potential, catalog.settings, 500, 2, "warm-up", workers=1)
-        for workers in (1, 2):
-            LABELS.clear()            # each run starts with no certificate met (a worker inherits the table)
-            t = time.perf_counter()
-            sample = sample_quench(entry, potential, catalog.settings, args.runs // 2, 1, "bench", workers=workers)
-            rate = (args.runs // 2) / (time.perf_counter() - t)
+        for workers, rate in ((1, sampled_one), (2, sampled_two)):
             rows.append((f"{n_s}S{n_l}L", f"sample with classification, {workers} core(s)", rate,
-                         f"{sample.classified} classified"))
-        rate, note = pele_rate(potential, species, starts[: max(2000, args.runs // 10)])
+                         f"{classified:.0f} classified"))
         name = f"{n_s}S{n_l}L"
-        rows.append((name, "pele LBFGS_CPP + BLJCut, 1 core", rate, note))
-        if rate:
-            rows.append((name, "ratio kernel/pele (1 core)", one / rate, ""))
-            rows.append((name, "ratio classified sample/pele (1 core)", rows[-4][2] / rate, ""))
+        rows.append((name, "pele LBFGS_CPP + BLJCut, 1 core", pele_rate, note))
+        if pele_rate:
+            rows.append((name, "ratio kernel/pele (1 core)", one / pele_rate, ""))
+            rows.append((name, "ratio classified sample/pele (1 core)", sampled_one / pele_rate, ""))
     print(f"# quench throughput, LJ({args.potential}) {potential.mixing}, {args.runs} random starts, box packing 0.3")
     print(f"{'composition':<12} {'what':<44} {'per second':>12}  note")
     for comp, what, rate, note in rows:
