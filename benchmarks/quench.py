@@ -70,10 +70,6 @@ def kernel_rate_two_cores(potential, species, starts):
 def sample_quencher(entry, potential, settings, runs, workers):
     """A function that runs a `runs`-run classified quench sample once on `workers` cores:
     (per second, runs classified)."""
-    # the kernels' first call in a process loads them from numba's cache (about a second,
-    # once per process): a small sample of another seed first, so that the rate is the rate
-    sample_quench(entry, potential, settings, 500, 2, "warm-up", workers=1)
-
     def once():
         LABELS.clear()            # each run starts with no certificate met (a worker inherits the table)
         t = time.perf_counter()
@@ -134,6 +130,9 @@ def main():
         catalog = read_catalog(f"catalogs/{potential.name()}.h5")
         entry = catalog.entries[(n_s, n_l)]
         kernel = kernel_quencher(potential, species, starts)
+        # the kernels' first call in a process loads them from numba's cache (about a second,
+        # once per process): a small sample of another seed first, so that the rate is the rate
+        sample_quench(entry, potential, catalog.settings, 500, 2, "warm-up", workers=1)
         samples = [sample_quencher(entry, potential, catalog.settings, args.runs // 2, w) for w in (1, 2)]
         pele, note = pele_quencher(potential, species, starts[: max(2000, args.runs // 10)])
         (one, sampled_one, sampled_two, *pele_best), (conv, classified, _, *pele_conv) = best_alternating(
