@@ -9,7 +9,9 @@ all of them through the worker pool, with each worker's busy time against the ma
 time (what the workers lose to waiting and to the tail) and what the parent adds around
 the map (run_completeness on a fresh copy of the catalogue).  The pooled tasks' classifiers carry
 the graph keys learned in the one-process pass, so their map is a little faster than
-run_completeness's, whose tasks learn them afresh.
+run_completeness's, whose tasks learn them afresh.  The parent's CPU time during
+run_completeness (making each composition's look-up arrays, pickling the tasks, merging)
+runs on the same cores as the workers.
 
 'minimisation alone' (and its share of the whole) is the floor under the check: the random quenches' own starts through
 the block minimiser, and for each chain as many quenches of Gaussian moves (the chain's step
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import time
 
 import numpy as np
@@ -109,9 +112,14 @@ def main():
         print(f"  worker {pid}: {len(mine)} tasks, busy {busy:.2f} s, first start {min(a for a, _ in mine):.3f} s, "
               f"last end {max(b for _, b in mine):.2f} s")
     catalog = read_catalog(SHIPPED)
+    before = resource.getrusage(resource.RUSAGE_SELF)
     start = time.perf_counter()
     run_completeness(catalog, catalog.at(args.n), hopping, args.workers, survey=survey)
-    print(f"run_completeness (plan, map, merge) on {args.workers} workers: {time.perf_counter() - start:.2f} s")
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_SELF)
+    parent = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
+    print(f"run_completeness (plan, map, merge) on {args.workers} workers: {wall:.2f} s; the parent's own CPU time "
+          f"{parent:.2f} s (look-up arrays, sending tasks, merging), taken from the workers' cores")
 
 
 if __name__ == "__main__":
