@@ -25,6 +25,7 @@ import time
 
 from enumerate.completeness import run_completeness
 from enumerate.grow import grow
+from landscape.minima_index import MinimaIndex
 from landscape.potential import Potential, parse_exponents
 from landscape.settings import GrowthSettings, HoppingSettings, SurveySettings
 
@@ -46,11 +47,6 @@ def grown_catalogue(potential: Potential, n: int, workers: int):
     return held["catalog"], held["seconds"]
 
 
-def minimum_key(cluster) -> tuple:
-    """Names one minimum across runs: its contact graph and its energy (variants share the graph)."""
-    return cluster.certificate, round(cluster.energy, 8)
-
-
 def check_once(grown, n: int, effort: float, step_size: float, seed: int, workers: int) -> dict:
     """One check of size n on a copy of `grown`: what it added and what it cost."""
     catalog = copy.deepcopy(grown)
@@ -59,7 +55,7 @@ def check_once(grown, n: int, effort: float, step_size: float, seed: int, worker
                               survey=SurveySettings(effort=effort))
     seconds = time.perf_counter() - start
     return {"seconds": seconds,
-            "added": {minimum_key(c) for check in checks for c in check.new_minima},
+            "added": [c for check in checks for c in check.new_minima],
             "by_bh": sum(check.record["added_by_basin_hopping"] for check in checks),
             "by_quench_only": sum(check.record["added_by_quench_only"] for check in checks),
             "neither": sum(check.record["catalogued_reached_by_neither"] for check in checks)}
@@ -83,15 +79,18 @@ def main():
     minima = sum(len(e.all_minima()) for e in grown.at(args.n))
     runs = {(effort, step, seed): check_once(grown, args.n, effort, step, seed, args.workers)
             for step in step_sizes for effort in efforts for seed in seeds}
-    reference = set().union(*(r["added"] for r in runs.values()))
+    # one minimum across runs by the catalogue's own same-minimum rule
+    reference = MinimaIndex(grown.settings.energy_tol, grown.settings.geometry_tol)
+    for r in runs.values():
+        r["positions"] = {reference.add(c)[0] for c in r["added"]}
     print(f"# check of N = {args.n}, LJ({args.potential}) {args.mixing}, {args.workers} workers, on the grown catalogue "
           f"({minima} minima; growth of N = {args.n}: {growth_s:.2f} s)")
-    print(f"# reference: the {len(reference)} minima added by any of the {len(runs)} runs below")
+    print(f"# reference: the {len(reference.items)} minima added by any of the {len(runs)} runs below")
     head = ["effort", "step size", "seed", "added", "by bh", "by quench only", "share", "neither", "check s", "check/growth"]
     print(" ".join(f"{h:>14}" for h in head))
     for (effort, step, seed), r in runs.items():
         row = [f"{effort:g}", f"{step:g}", seed, len(r["added"]), r["by_bh"], r["by_quench_only"],
-               f"{len(r['added'] & reference)}/{len(reference)}", r["neither"], f"{r['seconds']:.2f}",
+               f"{len(r['positions'])}/{len(reference.items)}", r["neither"], f"{r['seconds']:.2f}",
                f"{r['seconds'] / growth_s:.2f}"]
         print(" ".join(f"{v:>14}" for v in row))
 
