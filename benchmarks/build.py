@@ -3,7 +3,7 @@
     python benchmarks/build.py [--nmax 7] [--potential 12,6] [--mixing jkr] [--workers K]
 
 The growth alone (--no-complete); with --nmax 8 or more also the default build,
-which checks each size (basin hopping and random quenches) before the next grows:
+which checks each size (basin hopping, random quenches, the neighbourhood survey) before the next grows:
 once to compile the check's kernels, then warm.
 
 Prints wall time, minimisations and candidates per second, and peak memory.

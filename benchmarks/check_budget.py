@@ -1,14 +1,18 @@
 """What the completeness check's budget buys: the minima it adds to a grown catalogue, against effort.
 
     python benchmarks/check_budget.py [--n 8] [--efforts 8,12,16,25,50] [--seeds 1,2,3]
-                                      [--step-sizes 0.35] [--potential 12,6] [--mixing jkr] [--workers 2]
+                                      [--step-sizes 0.35] [--chains 4] [--perturbations 0]
+                                      [--quench-efforts E,...]
+                                      [--potential 12,6] [--mixing jkr] [--workers 2]
 
 The build of `clusters build --complete` up to size N - 1 (growth, then the check of each
 size), then the growth of size N, timed.  On copies of that grown catalogue, the check of
 size N runs at each effort (trials of each search per catalogued minimum), basin-hopping
-step size (the default unless --step-sizes lists others) and seed:
+step size and chains (the defaults unless --step-sizes, --chains list others), neighbourhood
+survey's displacements per minimum (--perturbations; 0: no survey), random-quench effort (the same as
+the effort unless --quench-efforts lists others: then the effort is basin hopping's alone) and seed:
 per run, the minima it adds (the growth's misses it finds; by basin hopping, by the random
-quenches alone), the catalogued minima neither search reached, and its wall time.  The
+quenches alone, by the neighbourhood survey alone), the catalogued minima neither search reached, and its wall time.  The
 reference set is every minimum that any of the runs added: a run's 'share' is how many of
 those it found.  Nothing is written to catalogs/.
 
@@ -20,14 +24,29 @@ from __future__ import annotations
 
 import argparse
 import copy
+import math
 import os
 import time
+from dataclasses import dataclass
 
 from enumerate.completeness import run_completeness
 from enumerate.grow import grow
+from landscape.composition import composition_name
 from landscape.minima_index import MinimaIndex
 from landscape.potential import Potential, parse_exponents
 from landscape.settings import GrowthSettings, HoppingSettings, SurveySettings
+
+
+@dataclass(frozen=True)
+class SplitBudget(SurveySettings):
+    """The check's budget with the random quenches' own effort (None: the effort)."""
+
+    quench_effort: float | None = None
+
+    def quenches_for(self, minima: int) -> int:
+        if self.quench_effort is None:
+            return super().quenches_for(minima)
+        return max(self.MIN_TRIALS, math.ceil(self.quench_effort * minima))
 
 
 def grown_catalogue(potential: Potential, n: int, workers: int):
@@ -47,18 +66,43 @@ def grown_catalogue(potential: Potential, n: int, workers: int):
     return held["catalog"], held["seconds"]
 
 
-def check_once(grown, n: int, effort: float, step_size: float, seed: int, workers: int) -> dict:
+@dataclass(frozen=True)
+class Budget:
+    """One run's parameters: trials per catalogued minimum (basin hopping's; the quenches' when
+    quench_effort is None), basin-hopping step size and chains, the neighbourhood survey's
+    displacements per minimum (0: none), seed."""
+
+    effort: float
+    quench_effort: float | None
+    step_size: float
+    chains: int
+    perturbations: int
+    seed: int
+
+    def row(self) -> list:
+        q = self.effort if self.quench_effort is None else self.quench_effort
+        return [f"{self.effort:g}", f"{q:g}", f"{self.step_size:g}", self.chains, self.perturbations, self.seed]
+
+
+def check_once(grown, n: int, budget: Budget, workers: int) -> dict:
     """One check of size n on a copy of `grown`: what it added and what it cost."""
     catalog = copy.deepcopy(grown)
+    hopping = HoppingSettings(step_size=budget.step_size, chains=budget.chains, seed=budget.seed)
     start = time.perf_counter()
-    checks = run_completeness(catalog, catalog.at(n), HoppingSettings(step_size=step_size, seed=seed), workers,
-                              survey=SurveySettings(effort=effort))
+    checks = run_completeness(catalog, catalog.at(n), hopping, workers,
+                              survey=SplitBudget(effort=budget.effort, quench_effort=budget.quench_effort,
+                                                 perturbations=budget.perturbations))
     seconds = time.perf_counter() - start
     return {"seconds": seconds,
             "added": [c for check in checks for c in check.new_minima],
             "by_bh": sum(check.record["added_by_basin_hopping"] for check in checks),
             "by_quench_only": sum(check.record["added_by_quench_only"] for check in checks),
+            "by_nbhd_only": sum(check.record.get("added_by_neighbourhood_only", 0) for check in checks),
             "neither": sum(check.record["catalogued_reached_by_neither"] for check in checks)}
+
+
+def numbers(text: str | None, kind=float) -> list:
+    return [None] if text is None else [kind(v) for v in text.split(",")]
 
 
 def main():
@@ -67,18 +111,23 @@ def main():
     ap.add_argument("--efforts", default="8,12,16,25,50")
     ap.add_argument("--seeds", default="1,2,3")
     ap.add_argument("--step-sizes", default=f"{HoppingSettings.step_size:g}")
+    ap.add_argument("--chains", default=f"{HoppingSettings.chains}", help="basin-hopping chains per composition")
+    ap.add_argument("--perturbations", default=f"{SurveySettings.perturbations}",
+                    help="the neighbourhood survey's displacements per catalogued minimum (0: none)")
+    ap.add_argument("--quench-efforts", default=None,
+                    help="random quenches per catalogued minimum (default: the same as --efforts)")
     ap.add_argument("--potential", default="12,6")
     ap.add_argument("--mixing", default="jkr")
     ap.add_argument("--workers", type=int, default=os.cpu_count())
     args = ap.parse_args()
-    efforts = [float(e) for e in args.efforts.split(",")]
-    seeds = [int(s) for s in args.seeds.split(",")]
-    step_sizes = [float(s) for s in args.step_sizes.split(",")]
+    budgets = [Budget(effort, q, step, chains, k, seed)
+               for step in numbers(args.step_sizes) for chains in numbers(args.chains, int)
+               for k in numbers(args.perturbations, int) for effort in numbers(args.efforts)
+               for q in numbers(args.quench_efforts) for seed in numbers(args.seeds, int)]
     potential = Potential(*parse_exponents(args.potential), args.mixing)
     grown, growth_s = grown_catalogue(potential, args.n, args.workers)
     minima = sum(len(e.all_minima()) for e in grown.at(args.n))
-    runs = {(effort, step, seed): check_once(grown, args.n, effort, step, seed, args.workers)
-            for step in step_sizes for effort in efforts for seed in seeds}
+    runs = {b: check_once(grown, args.n, b, args.workers) for b in budgets}
     # one minimum across runs by the catalogue's own same-minimum rule
     reference = MinimaIndex(grown.settings.energy_tol, grown.settings.geometry_tol)
     for r in runs.values():
@@ -86,13 +135,24 @@ def main():
     print(f"# check of N = {args.n}, LJ({args.potential}) {args.mixing}, {args.workers} workers, on the grown catalogue "
           f"({minima} minima; growth of N = {args.n}: {growth_s:.2f} s)")
     print(f"# reference: the {len(reference.items)} minima added by any of the {len(runs)} runs below")
-    head = ["effort", "step size", "seed", "added", "by bh", "by quench only", "share", "neither", "check s", "check/growth"]
+    head = ["effort", "quench effort", "step size", "chains", "perturbations", "seed", "added", "by bh",
+            "by quench only", "by nbhd only", "share", "neither", "check s", "check/growth"]
     print(" ".join(f"{h:>14}" for h in head))
-    for (effort, step, seed), r in runs.items():
-        row = [f"{effort:g}", f"{step:g}", seed, len(r["added"]), r["by_bh"], r["by_quench_only"],
-               f"{len(r['positions'])}/{len(reference.items)}", r["neither"], f"{r['seconds']:.2f}",
-               f"{r['seconds'] / growth_s:.2f}"]
+    for b, r in runs.items():
+        row = b.row() + [len(r["added"]), r["by_bh"], r["by_quench_only"], r["by_nbhd_only"],
+                         f"{len(r['positions'])}/{len(reference.items)}",
+                         r["neither"], f"{r['seconds']:.2f}", f"{r['seconds'] / growth_s:.2f}"]
         print(" ".join(f"{v:>14}" for v in row))
+    # the reference minima the runs found least often: the hard ones, where a budget falls short
+    print("\n# each reference minimum that some run missed: how many runs found it, and the runs that missed it "
+          "(effort/quench effort/step size/chains/perturbations/seed)")
+    print(" ".join(f"{h:>14}" for h in ["composition", "energy", "found by"]) + "  missed by")
+    for k, c in enumerate(reference.items):
+        found_by = sum(k in r["positions"] for r in runs.values())
+        if found_by < len(runs):
+            missed = " ".join("/".join(str(v) for v in b.row()) for b, r in runs.items() if k not in r["positions"])
+            n_s = int((c.species == 0).sum())
+            print(f"{composition_name(n_s, c.n - n_s):>14} {c.energy:>14.8f} {f'{found_by}/{len(runs)}':>14}  {missed}")
 
 
 if __name__ == "__main__":

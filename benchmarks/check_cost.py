@@ -15,7 +15,9 @@ runs on the same cores as the workers.
 
 'minimisation alone' (and its share of the whole) is the floor under the check: the random quenches' own starts through
 the block minimiser, and for each chain as many quenches of Gaussian moves (the chain's step
-size) of its start cluster as it has steps, with nothing classified, looked up or accepted.
+size) of its start cluster as it has steps, and for each block of the neighbourhood survey its first
+round of displaced copies (its trials are counted as that round's, so its whole 'us/trial' includes
+the few later rounds of the closure), with nothing classified, looked up or accepted.
 """
 from __future__ import annotations
 
@@ -31,6 +33,7 @@ from enumerate.completeness import plan_checks, run_completeness, run_search
 from landscape.basin import ChainTask
 from landscape.catalog import read_catalog
 from landscape.minimize import quench
+from landscape.neighbourhood import NeighbourhoodBlock
 from landscape.parallel import Pool
 from landscape.sampling import block_starts
 from landscape.settings import HoppingSettings, SurveySettings
@@ -65,6 +68,13 @@ def minimise_only(task) -> int:
         quench_each(starts, np.asarray(task.species, dtype=np.int64), *tables, m.gradient_tol, m.max_iterations,
                     m.max_step, hopping.pull)
         return hopping.steps
+    if isinstance(task, NeighbourhoodBlock):
+        # the first round's displacements (the closure's later rounds are a few new minima's)
+        rng = np.random.default_rng(task.block)
+        copies = np.repeat(task.starts, task.perturbations, axis=0)
+        copies += rng.normal(0.0, task.step_size, copies.shape)
+        task.classifier.quench(copies, task.species, task.pull)
+        return copies.shape[0]
     task.classifier.quench(block_starts(task), task.species, task.quench.pull)
     return task.runs
 
@@ -78,17 +88,20 @@ def main():
     catalog = read_catalog(SHIPPED)
     tasks = [t for plan in plan_checks(catalog, catalog.at(args.n), hopping, survey) for t in plan.tasks]
     chains = [t for t in tasks if isinstance(t, ChainTask)]
-    blocks = [t for t in tasks if not isinstance(t, ChainTask)]
-    run_search(chains[0])            # load the kernels
-    run_search(blocks[0])
-    minimise_only(chains[0])
-    minimise_only(blocks[0])
+    surveys = [t for t in tasks if isinstance(t, NeighbourhoodBlock)]
+    blocks = [t for t in tasks if not isinstance(t, (ChainTask, NeighbourhoodBlock))]
+    for task in (chains[0], blocks[0]) + ((surveys[0],) if surveys else ()):   # load the kernels
+        run_search(task)
+        minimise_only(task)
     # each task whole, then its minimisations alone, task after task: a drift of this shared
     # machine's speed hits both columns alike
     print(f"# completeness check of N = {args.n}, (12,6) JKR, default effort: {len(tasks)} tasks")
     print(f"{'kind':24s} {'tasks':>6s} {'trials':>8s} {'1 process s':>12s} {'us/trial':>9s} "
           f"{'minimisation alone s':>21s} {'us/trial':>9s} {'share':>6s}")
-    for kind, group in (("basin-hopping chains", chains), ("random-quench blocks", blocks)):
+    for kind, group in (("basin-hopping chains", chains), ("random-quench blocks", blocks),
+                        ("neighbourhood blocks", surveys)):
+        if not group:
+            continue
         whole = alone = 0.0
         trials = 0
         for task in group:

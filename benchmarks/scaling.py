@@ -1,11 +1,11 @@
 """Cost against N: growth and completeness check, size by size, N = 2..9 (10 with --ten).
 
     python benchmarks/scaling.py [--nmax 9] [--ten] [--workers 2] [--potential 12,6] [--mixing jkr]
-                                 [--effort 25] [--chains 4] [--no-check]
+                                 [--effort 12] [--perturbations 15] [--chains 4] [--no-check]
 
 The build of `clusters build --complete`, timed per size: the growth of every
 composition of size N from the checked size N - 1, then the completeness
-check of size N (basin hopping and random quenches, the CLI's defaults).
+check of size N (basin hopping, random quenches, the neighbourhood survey: the CLI's defaults).
 Per size: compositions, distinct clusters and minima (with variants),
 candidates and minimisations of the growth, the growth's and the check's wall
 time and their ratio, what the check added and its share of the minima,
@@ -41,13 +41,15 @@ def main():
     ap.add_argument("--potential", default="12,6")
     ap.add_argument("--mixing", default="jkr")
     ap.add_argument("--effort", type=float, default=SurveySettings.effort)
+    ap.add_argument("--perturbations", type=int, default=SurveySettings.perturbations,
+                    help="the neighbourhood survey's displaced copies of each minimum (0: no survey)")
     ap.add_argument("--chains", type=int, default=HoppingSettings.chains)
     ap.add_argument("--no-check", action="store_true", help="growth only")
     args = ap.parse_args()
     nmax = 10 if args.ten else args.nmax
     potential = Potential(*parse_exponents(args.potential), args.mixing)
     hopping = HoppingSettings(chains=args.chains)
-    survey = SurveySettings(effort=args.effort)
+    survey = SurveySettings(effort=args.effort, perturbations=args.perturbations)
     rows = []
     clock = [time.perf_counter()]
 
@@ -69,7 +71,8 @@ def main():
 
     print(f"# scaling of the build, LJ({args.potential}) {args.mixing}, {args.workers} workers; check: "
           + ("none" if args.no_check else f"basin hopping ({args.chains} chains) and random quenches, {args.effort:g} trials "
-                                         "each per catalogued minimum"))
+                                         f"each per catalogued minimum, neighbourhood survey {args.perturbations} "
+                                         "displacements of each"))
     grow(potential, nmax, None, GrowthSettings(), args.workers, after_level=after_level)
     head = ["N", "comps", "clusters", "minima", "candidates", "minimisations", "growth s", "check s",
             "check/growth", "added", "share", "peak MB"]

@@ -10,16 +10,17 @@ for spec in "12,6 jkr" "15,8 jkr" "20,10 jkr" "30,50 jkr" "12,6 cubic" "12,6 uni
 done
 for f in catalogs/lj*.h5; do
     echo "=== $f"
-    clusters complete "$f" --steps 5000 --chains 4 --quenches 0 --seed 1
+    clusters complete "$f" --steps 5000 --chains 4 --quenches 0 --perturbations 0 --seed 1
 done
 # N = 8 for every potential and N = 9 for (12,6) JKR: grown from the checked size below, each new
 # size checked (basin hopping and random quenches, 50 trials of each per catalogued minimum)
-# before the next grows from it
+# before the next grows from it; the shipped files were made before the neighbourhood survey
+# existed, hence --perturbations 0
 for spec in "12,6 jkr" "15,8 jkr" "20,10 jkr" "30,50 jkr" "12,6 cubic" "12,6 uniform"; do
     set -- $spec
-    clusters build --potential "$1" --mixing "$2" --nmax 8 --effort 50 --seed 1 --quiet
+    clusters build --potential "$1" --mixing "$2" --nmax 8 --effort 50 --perturbations 0 --seed 1 --quiet
 done
-clusters build --potential 12,6 --mixing jkr --nmax 9 --effort 50 --seed 1 --quiet
+clusters build --potential 12,6 --mixing jkr --nmax 9 --effort 50 --perturbations 0 --seed 1 --quiet
 for name in lj12-6_jkr lj30-50_jkr; do
     f=catalogs/$name.h5
     echo "=== samples of $f"

@@ -1,14 +1,17 @@
-"""The completeness check: two independent searches over every composition, adding what growth missed.
+"""The completeness check: independent searches over every composition, adding what growth missed.
 
 For each composition:
   1. basin hopping (landscape.basin): chains of perturb-minimise-accept steps
      started from the catalogued clusters;
   2. random quenches (landscape.sampling's quench protocol: uniform random
      starts in a square box at a stated packing, the centroid pull, minimise):
-     a search that does not start from the catalogue at all.
-Every MS minimum either reaches that is not catalogued is added (found_by =
-basin_hopping, or quench when only the quenches reached it) and the
-composition renumbered (landscape.cluster.add_minima).
+     a search that does not start from the catalogue at all;
+  3. the neighbourhood survey (landscape.neighbourhood, when the budget asks for it):
+     every catalogued minimum displaced a fixed number of times, and every new
+     minimum in turn.
+Every MS minimum a search reaches that is not catalogued is added (found_by =
+basin_hopping; quench when only the quenches reached it; neighbourhood when only
+the survey did) and the composition renumbered (landscape.cluster.add_minima).
 
 The evidence stored with the composition (entry.completeness, the complete_*
 attributes of the file; complete_history keeps every check): each method's
@@ -18,7 +21,9 @@ curve: distinct minima reached (catalogued or new) against trials, on at most
 SATURATION_POINTS trials.  A search that has saturated keeps reaching only
 minima it has seen; a curve still rising at its end says the search was too
 short.  The union: minima before and after, added by each method, and the
-catalogued minima neither method reached.
+catalogued minima neither basin hopping nor the quenches reached.  The neighbourhood
+survey starts from every catalogued minimum, so it has no saturation curve; its record
+(nbhd_*) holds its trials, the rounds of its closure and what it reached and added.
 """
 from __future__ import annotations
 
@@ -34,6 +39,7 @@ from landscape.cluster import Catalog, CompositionEntry, add_minima
 from landscape.composition import species_array
 from landscape.errors import InputError
 from landscape.minima_index import MinimaIndex
+from landscape.neighbourhood import NeighbourhoodBlock, merge_neighbourhood, neighbourhood_blocks, survey_block
 from landscape.parallel import Pool
 from landscape.sampling import quench_blocks, quench_outcomes
 from landscape.settings import HoppingSettings, QuenchSettings, SurveySettings
@@ -129,13 +135,18 @@ def merge_survey(runs: int, settings, block_outcomes: list) -> QuenchSurvey:
 
 
 def run_search(task):
-    """Worker: one basin-hopping chain or one block of quenches (one map carries both)."""
-    return run_chain(task) if isinstance(task, ChainTask) else quench_outcomes(task)
+    """Worker: one basin-hopping chain, one block of quenches or one block of the neighbourhood
+    survey (one map carries all three)."""
+    if isinstance(task, ChainTask):
+        return run_chain(task)
+    if isinstance(task, NeighbourhoodBlock):
+        return survey_block(task)
+    return quench_outcomes(task)
 
 
 @dataclass
 class CheckPlan:
-    """The searches of one composition's check, before they run: one classifier for both."""
+    """The searches of one composition's check, before they run: one classifier for all."""
 
     entry: CompositionEntry
     hopping: HoppingSettings
@@ -143,36 +154,51 @@ class CheckPlan:
     quench: QuenchSettings
     chains: list
     blocks: list
+    perturbations: int = 0
+    perturbation_step: float = 0.0
+    neighbourhood: list = dataclasses.field(default_factory=list)
 
     @property
     def tasks(self) -> list:
-        return self.chains + self.blocks
+        return self.chains + self.blocks + self.neighbourhood
 
 
 def plan_check(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettings, quenches: int = 0,
-               quench: QuenchSettings = QuenchSettings()) -> CheckPlan:
-    """The basin-hopping chains and the blocks of `quenches` random quenches (seed hopping.seed)."""
+               quench: QuenchSettings = QuenchSettings(), perturbations: int = 0,
+               perturbation_step: float = SurveySettings.perturbation_step) -> CheckPlan:
+    """The basin-hopping chains, the blocks of `quenches` random quenches and the blocks of the
+    neighbourhood survey (`perturbations` displacements of each minimum), all with seed hopping.seed."""
     classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings)
     chains = chain_tasks(entry, classifier, hopping)
     blocks = survey_tasks(entry, classifier, quenches, hopping.seed, quench) if quenches else []
-    return CheckPlan(entry, hopping, quenches, quench, chains, blocks)
+    neighbourhood = neighbourhood_blocks(entry, classifier, perturbations, perturbation_step, hopping.pull,
+                                         hopping.seed)
+    return CheckPlan(entry, hopping, quenches, quench, chains, blocks, perturbations, perturbation_step,
+                     neighbourhood)
+
+
+def only_found_by(union: MinimaIndex, minima: list, search: str) -> list:
+    """The minima not yet in `union` (added to it), marked found_by = search."""
+    fresh = [c for c in minima if union.add(c)[1]]
+    for c in fresh:
+        c.found_by = search
+    return fresh
 
 
 def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> CompositionCheck:
     """Merge the results of a plan's tasks (in task order), add what they found that is not
     catalogued, and append the check's record to the entry's completeness history."""
     entry, hopping, quenches, quench = plan.entry, plan.hopping, plan.quenches, plan.quench
-    report = merge_chains(entry, catalog.settings, hopping, results[:len(plan.chains)])
-    survey = merge_survey(quenches, catalog.settings, results[len(plan.chains):]) if quenches else None
+    n_chains, n_blocks = len(plan.chains), len(plan.blocks)
+    report = merge_chains(entry, catalog.settings, hopping, results[:n_chains])
+    survey = merge_survey(quenches, catalog.settings, results[n_chains:n_chains + n_blocks]) if quenches else None
+    nbhd = merge_neighbourhood(catalog.settings, results[n_chains + n_blocks:]) if plan.neighbourhood else None
     known_clusters = {k[0] for k in report.visited_known}
     new = list(report.new_clusters)
     union = MinimaIndex.of(new, catalog.settings)
-    quench_only = []
-    for c in (survey.new_minima if survey else []):
-        if union.add(c)[1]:
-            c.found_by = "quench"
-            quench_only.append(c)
-    new += quench_only
+    quench_only = only_found_by(union, survey.new_minima if survey else [], "quench")
+    neighbourhood_only = only_found_by(union, nbhd.new_minima if nbhd else [], "neighbourhood")
+    new += quench_only + neighbourhood_only
     catalogued_labels = {c.certificate for c in entry.all_minima()}
     n_new_clusters = len({c.certificate for c in new} - catalogued_labels)
     n_new_variants = len(new) - sum(1 for c in new if c.certificate not in catalogued_labels)
@@ -223,6 +249,20 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
             "catalogued_reached_by_both": len(reached_bh & reached_q),
             "catalogued_reached_by_neither": minima_before - len(reached_bh | reached_q),
         })
+    if nbhd is not None:
+        record.update({
+            "nbhd_perturbations": plan.perturbations,
+            "nbhd_step_size": plan.perturbation_step,
+            "nbhd_pull": hopping.pull,
+            "nbhd_seed": hopping.seed,
+            "nbhd_trials": nbhd.trials,
+            "nbhd_rounds": nbhd.rounds,
+            "nbhd_visited_catalogued_minima": len(nbhd.reached),
+            "nbhd_new_minima": len(nbhd.new_minima),
+            "nbhd_unstable_trials": nbhd.unstable,
+            "nbhd_fragmented_trials": nbhd.fragmented,
+            "added_by_neighbourhood_only": len(neighbourhood_only),
+        })
     entry.record_completeness(record)
     return CompositionCheck((entry.n_s, entry.n_l), record, list(new))
 
@@ -230,13 +270,15 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
 def plan_checks(catalog: Catalog, entries: list[CompositionEntry], hopping: HoppingSettings,
                 survey: SurveySettings) -> list[CheckPlan]:
     """The plan of each entry's check, with the budget `survey` gives it: hopping.steps replaced by
-    survey.steps_for, survey.quenches_for random quenches at survey.packing with hopping's pull."""
+    survey.steps_for, survey.quenches_for random quenches at survey.packing with hopping's pull,
+    the neighbourhood survey's survey.perturbations displacements of each minimum."""
     plans = []
     for entry in entries:
         minima = len(entry.all_minima())
         chains = dataclasses.replace(hopping, steps=survey.steps_for(minima, hopping.chains))
         quench = QuenchSettings(packing=survey.packing, pull=hopping.pull)
-        plans.append(plan_check(catalog, entry, chains, survey.quenches_for(minima), quench))
+        plans.append(plan_check(catalog, entry, chains, survey.quenches_for(minima), quench, survey.perturbations,
+                                survey.perturbation_step))
     return plans
 
 

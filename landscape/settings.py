@@ -141,18 +141,23 @@ class HoppingSettings(_Settings):
 
 @dataclass(frozen=True)
 class SurveySettings(_Settings):
-    """The completeness check's budget and its second search.
+    """The completeness check's budget and its second and third searches.
 
-    Each search gets `effort` trials per minimum catalogued in the composition (at least
-    MIN_TRIALS): basin hopping ceil(effort x minima / chains) steps per chain, and as many
-    random quenches, from uniform starts at area fraction `packing` (the quench protocol;
-    the pull is the basin hopping's).  `steps` or `quenches` set fix that search's budget
-    instead (quenches = 0: no second search)."""
+    Basin hopping and the random quenches get `effort` trials per minimum catalogued in the
+    composition (at least MIN_TRIALS): basin hopping ceil(effort x minima / chains) steps per
+    chain, and as many random quenches, from uniform starts at area fraction `packing` (the
+    quench protocol; the pull is the basin hopping's).  `steps` or `quenches` set fix that
+    search's budget instead (quenches = 0: no second search).  The neighbourhood survey
+    (landscape.neighbourhood) displaces every catalogued minimum `perturbations` times by
+    Gaussians of std `perturbation_step` (sigma_LL), and every new minimum in turn
+    (perturbations = 0: no third search)."""
 
-    effort: float = 25.0
+    effort: float = 12.0
     steps: int | None = None
     quenches: int | None = None
     packing: float = 0.3
+    perturbations: int = 15
+    perturbation_step: float = 0.2
 
     MIN_TRIALS = 500
 
@@ -163,6 +168,8 @@ class SurveySettings(_Settings):
         if self.quenches is not None:
             _number("completeness", "quenches", self.quenches, 0, 10**8, integer=True)
         _number("completeness", "packing", self.packing, 0.0, 0.89, low_open=True)
+        _number("completeness", "perturbations", self.perturbations, 0, 10**4, integer=True)
+        _number("completeness", "perturbation_step", self.perturbation_step, 0.0, 2.0, low_open=True)
 
     def steps_for(self, minima: int, chains: int) -> int:
         """Basin-hopping steps per chain for a composition of `minima` catalogued minima."""

@@ -103,6 +103,12 @@ def add_hopping_options(p):
                    help="random quenches per composition, the second search (default: from --effort; 0 = none)")
     p.add_argument("--packing", type=float, default=s.packing,
                    help=f"area fraction of the quenches' random box (default {s.packing})")
+    p.add_argument("--perturbations", type=int, default=s.perturbations,
+                   help=f"the neighbourhood survey, the third search: displaced copies of each catalogued "
+                        f"minimum, and of each new one in turn (default {s.perturbations}; 0 = none)")
+    p.add_argument("--perturbation-step", type=float, default=s.perturbation_step,
+                   help=f"std of the survey's Gaussian displacement of each bubble, sigma_LL "
+                        f"(default {s.perturbation_step})")
     p.add_argument("--chains", type=int, default=d.chains,
                    help=f"independent chains per composition (default {d.chains})")
     add_seed(p, d.seed)
@@ -123,17 +129,19 @@ def hopping_settings(args) -> HoppingSettings:
 
 
 def survey_settings(args) -> SurveySettings:
-    return SurveySettings(args.effort, args.steps, args.quenches, args.packing)
+    return SurveySettings(args.effort, args.steps, args.quenches, args.packing, args.perturbations,
+                          args.perturbation_step)
 
 
-COMPLETE_HEADERS = ["N", "composition", "minima", "bh_reached", "q_reached", "neither", "bh_new", "q_new",
+COMPLETE_HEADERS = ["N", "composition", "minima", "bh_reached", "q_reached", "neither", "bh_new", "q_new", "nb_new",
                     "bh_last_new", "q_last_new", "bh_tail", "q_tail"]
 
 
 def completeness_rows(entries, records) -> list[list]:
-    """One row per check record: minima before it, catalogued minima each search reached and
-    neither did, minima each added, the trial of each search's last first-reach (bh: step per
-    chain), and the distinct minima each first reached in the last fifth of its trials (tail)."""
+    """One row per check record: minima before it, catalogued minima basin hopping and the
+    quenches reached and neither did, minima each search added (nb: the neighbourhood survey,
+    '-' where it did not run), the trial of each search's last first-reach (bh: step per chain),
+    and the distinct minima each first reached in the last fifth of its trials (tail)."""
     from enumerate.completeness import tail_of_curve
     rows = []
     for e, r in zip(entries, records):
@@ -141,6 +149,7 @@ def completeness_rows(entries, records) -> list[list]:
         rows.append([e.n, e.name, r["minima_before"], r["visited_catalogued_minima"],
                      r.get("quench_visited_catalogued_minima", "-"), r.get("catalogued_reached_by_neither", "-"),
                      r["added_by_basin_hopping"], r["added_by_quench_only"] if q else "-",
+                     r.get("added_by_neighbourhood_only", "-"),
                      f"{r['last_new_step']}/{r['bh_steps']}", f"{r['quench_last_new_run']}/{r['quench_runs']}" if q else "-",
                      tail_of_curve(r["saturation_bh_trials"], r["saturation_bh_minima"]),
                      tail_of_curve(r["saturation_quench_trials"], r["saturation_quench_minima"]) if q else "-"])

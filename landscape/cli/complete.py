@@ -1,4 +1,5 @@
-"""clusters complete: the completeness check of a catalogue (basin hopping and random quenches)."""
+"""clusters complete: the completeness check of a catalogue (basin hopping, random quenches, the
+neighbourhood survey)."""
 from __future__ import annotations
 
 from landscape.cli._common import (COMPLETE_HEADERS, add_hopping_options, add_quiet, add_selection, add_workers,
@@ -39,9 +40,12 @@ def completeness_report(entries, checks, hopping, survey) -> str:
     lines.append(f"\n{'no minimum outside the catalogue was found' if not found else f'{found} new minima added'}; "
                  + (f"budget: {survey.effort:g} trials of each search per catalogued minimum (at least "
                     f"{survey.MIN_TRIALS})" if survey.steps is None or survey.quenches is None else "fixed budget")
-                 + f", basin hopping in {hopping.chains} chains, quenches at packing {survey.packing}.\n"
+                 + f", basin hopping in {hopping.chains} chains, quenches at packing {survey.packing}"
+                 + (f", neighbourhood survey: {survey.perturbations} displacements (std {survey.perturbation_step:g}) "
+                    "of each minimum" if survey.perturbations else ", no neighbourhood survey") + ".\n"
                  "minima = catalogued minima (clusters and variants) before the check; *_reached = how many of "
-                 "them each search reached; *_new = minima it added (q_new: those basin hopping did not find); "
+                 "them each search reached; *_new = minima it added (q_new: those basin hopping did not find; "
+                 "nb_new: those neither of the others found); "
                  "*_last_new = the trial at which the search last reached a minimum it had not reached before "
                  "(basin hopping: step within a chain), of all trials; *_tail = distinct minima first reached in "
                  "the last fifth of the trials (0 = flat: saturated as far as the search shows); saturation curves: "

@@ -13,7 +13,7 @@ def test_deleted_cluster_is_found_again_and_flagged(catalog_12_6):
         c.index -= 1
     child = catalog.entries[(3, 2)]
     records = run_completeness(catalog, [entry], HoppingSettings(chains=2, seed=5), workers=1,
-                               survey=SurveySettings(steps=400, quenches=0))
+                               survey=SurveySettings(steps=400, quenches=0, perturbations=0))
     assert records[0].record["new_clusters"] == 1   # one new cluster
     assert len(records[0].new_minima) == 1
     found = [c for c in entry.clusters if c.found_by == "basin_hopping"]
@@ -35,7 +35,7 @@ def test_quenches_are_a_second_search_with_its_own_evidence(catalog_12_6):
         c.index -= 1
     before = len(entry.all_minima())
     hopping = HoppingSettings(steps=1, chains=1, seed=2)   # one step: basin hopping cannot find it
-    check = run_completeness(catalog, [entry], hopping, survey=SurveySettings(steps=1, quenches=1000))[0]
+    check = run_completeness(catalog, [entry], hopping, survey=SurveySettings(steps=1, quenches=1000, perturbations=0))[0]
     r = check.record
     assert r["minima_before"] == before and r["minima_after"] == len(entry.all_minima())
     quench_found = [c for c in entry.all_minima() if c.found_by == "quench"]

@@ -49,14 +49,15 @@ def test_counts_show_the_stored_checks(capsys, tmp_path):
     rows = {}
     for line in out.split("# the latest completeness check")[1].splitlines():
         parts = line.split()
-        if len(parts) == 12 and parts[0].isdigit():
+        if len(parts) == 13 and parts[0].isdigit():
             rows[parts[1]] = parts
     catalog = read_catalog(SHIPPED_12_6)
     checked = {e.name: latest_curves(e) for e in catalog.entries.values() if latest_curves(e)}
     assert checked and set(rows) == set(checked)
     for name, record in checked.items():
         assert int(rows[name][2]) == record["minima_before"]
-        assert rows[name][8] == f"{record['last_new_step']}/{record['bh_steps']}"
+        assert rows[name][8] == str(record.get("added_by_neighbourhood_only", "-"))
+        assert rows[name][9] == f"{record['last_new_step']}/{record['bh_steps']}"
     # a catalogue without checks says so
     small = tmp_path / "small.h5"
     run(capsys, "build", "--nmax", "3", "--out", str(small), "--workers", "1", "--quiet")

@@ -1,0 +1,125 @@
+"""The neighbourhood survey: every minimum displaced k times, and every new minimum in turn.
+
+Each of a composition's catalogued minima (clusters and variants, in catalogue order) is
+copied `perturbations` times; in each copy every bubble is displaced by a Gaussian of std
+`step_size` (sigma_LL); each copy is minimised (first with the centroid pull, then without,
+as a basin-hopping step is) and classified.  Every MS minimum not catalogued that this
+reaches is displaced the same way in turn, and so on until a round reaches nothing new:
+a closure over the displacement neighbourhoods of the minima.
+
+Why a third search: a basin-hopping chain visits the minima about as often as their
+Boltzmann weight at its temperature says, so a high or isolated minimum may never be a start
+(the check's `unvisited_clusters`), and a minimum with a small basin next to it is then
+reached by chance.  This survey starts from every catalogued minimum equally often, and its
+displacements are smaller than a chain's, so it reaches the small basins next to the
+catalogued minima, which is where the growth's misses sit (benchmarks/check_budget.py).
+
+Blocks: the minima in groups of BLOCK_MINIMA, block b drawing from
+SeedSequence(seed).spawn(n_blocks)[b]; each block runs the closure over what it finds itself,
+so the result depends on the seed and the catalogue, never on the number of workers.  A new
+minimum two blocks both reach is displaced by each.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from landscape.classify import FRAGMENTED, KNOWN, NEW, Classifier
+from landscape.composition import species_array
+from landscape.minima_index import MinimaIndex
+
+BLOCK_MINIMA = 40
+
+
+@dataclass(frozen=True)
+class NeighbourhoodBlock:
+    """The displacements of one block of minima."""
+
+    classifier: Classifier
+    species: np.ndarray          # (N,)
+    starts: np.ndarray           # (M, 2N) the minima to displace
+    perturbations: int           # copies of each minimum
+    step_size: float             # std of each bubble's displacement, sigma_LL
+    pull: float                  # centroid pull of the first descent, eps_LL / sigma_LL^2
+    seed: int
+    block: int
+    n_blocks: int
+
+
+@dataclass
+class NeighbourhoodResult:
+    """What one block reached."""
+
+    trials: int = 0
+    reached: set = field(default_factory=set)     # (index, variant) of the catalogued minima reached
+    new_minima: list = field(default_factory=list)  # MS minima not catalogued, in order of discovery
+    rounds: int = 0                               # rounds of the closure (1: nothing new)
+    unstable: int = 0
+    fragmented: int = 0
+
+
+def survey_block(task: NeighbourhoodBlock) -> NeighbourhoodResult:
+    """Worker: the closure of one block (module docstring)."""
+    classifier, species = task.classifier, np.asarray(task.species, dtype=np.int64)
+    rng = np.random.default_rng(np.random.SeedSequence(task.seed).spawn(task.n_blocks)[task.block])
+    found = MinimaIndex(classifier.settings.energy_tol, classifier.settings.geometry_tol)
+    result = NeighbourhoodResult()
+    frontier = np.asarray(task.starts, dtype=np.float64)
+    while frontier.shape[0]:
+        copies = np.repeat(frontier, task.perturbations, axis=0)
+        copies += rng.normal(0.0, task.step_size, copies.shape)
+        xs, us, gs = classifier.quench(copies, species, task.pull)
+        result.trials += copies.shape[0]
+        result.rounds += 1
+        new = []
+        for outcome in classifier.classify_block(xs, us, gs, species):
+            if outcome.kind == KNOWN:
+                result.reached.add((outcome.index, outcome.variant))
+            elif outcome.kind == NEW:
+                if found.add(outcome.cluster)[1]:
+                    outcome.cluster.found_by = "neighbourhood"
+                    new.append(outcome.cluster.positions.ravel())
+            elif outcome.kind == FRAGMENTED:
+                result.fragmented += 1
+            else:
+                result.unstable += 1
+        frontier = np.array(new).reshape(len(new), species.shape[0] * 2)
+    result.new_minima = found.items
+    return result
+
+
+def neighbourhood_blocks(entry, classifier: Classifier, perturbations: int, step_size: float, pull: float,
+                         seed: int) -> list[NeighbourhoodBlock]:
+    """The blocks of the survey of one composition's catalogued minima (none when perturbations = 0)."""
+    minima = entry.all_minima()
+    if perturbations == 0 or not minima:
+        return []
+    starts = np.array([c.positions.ravel() for c in minima])
+    species = species_array(entry.n_s, entry.n_l)
+    n_blocks = -(-len(minima) // BLOCK_MINIMA)
+    return [NeighbourhoodBlock(classifier, species, starts[b * BLOCK_MINIMA:(b + 1) * BLOCK_MINIMA], perturbations,
+                               step_size, pull, seed, b, n_blocks) for b in range(n_blocks)]
+
+
+@dataclass
+class NeighbourhoodReport:
+    """The blocks' results, merged in block order."""
+
+    trials: int
+    reached: set
+    new_minima: list
+    rounds: int
+    unstable: int
+    fragmented: int
+
+
+def merge_neighbourhood(settings, results: list[NeighbourhoodResult]) -> NeighbourhoodReport:
+    """One report from the blocks' results (in block order): a minimum two blocks reached counts once."""
+    found = MinimaIndex.of((), settings)
+    for r in results:
+        for c in r.new_minima:
+            found.add(c)
+    return NeighbourhoodReport(sum(r.trials for r in results), set().union(*(r.reached for r in results)),
+                               found.items, max((r.rounds for r in results), default=0),
+                               sum(r.unstable for r in results), sum(r.fragmented for r in results))

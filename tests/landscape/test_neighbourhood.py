@@ -1,0 +1,72 @@
+"""The neighbourhood survey: blocks, closure, and independence of the worker count."""
+import copy
+
+import numpy as np
+
+from enumerate.completeness import run_completeness
+from landscape.classify import Classifier
+from landscape.neighbourhood import BLOCK_MINIMA, merge_neighbourhood, neighbourhood_blocks, survey_block
+from landscape.parallel import Pool
+from landscape.settings import HoppingSettings, SurveySettings
+
+
+def test_blocks_cover_every_minimum_once(catalog_12_6):
+    entry = catalog_12_6.entries[(3, 3)]
+    classifier = Classifier.for_entry(entry, catalog_12_6.potential, catalog_12_6.settings)
+    blocks = neighbourhood_blocks(entry, classifier, 3, 0.2, 0.02, seed=1)
+    minima = entry.all_minima()
+    assert len(blocks) == -(-len(minima) // BLOCK_MINIMA)
+    starts = np.concatenate([b.starts for b in blocks])
+    assert np.array_equal(starts, np.array([c.positions.ravel() for c in minima]))
+    assert neighbourhood_blocks(entry, classifier, 0, 0.2, 0.02, seed=1) == []
+
+
+def test_a_complete_catalogue_gives_nothing_new_and_its_minima_are_reached(catalog_12_6):
+    entry = catalog_12_6.entries[(3, 3)]
+    classifier = Classifier.for_entry(entry, catalog_12_6.potential, catalog_12_6.settings)
+    results = [survey_block(b) for b in neighbourhood_blocks(entry, classifier, 20, 0.2, 0.02, seed=3)]
+    report = merge_neighbourhood(catalog_12_6.settings, results)
+    minima = entry.all_minima()
+    assert report.new_minima == [] and report.rounds == 1
+    assert report.trials == 20 * len(minima)
+    # small displacements fall back into the minimum displaced more often than anywhere else
+    assert len(report.reached) >= len(minima) - 2
+
+
+def test_a_removed_cluster_is_found_by_the_survey_alone(catalog_12_6):
+    catalog = copy.deepcopy(catalog_12_6)
+    entry = catalog.entries[(3, 3)]
+    removed = entry.clusters.pop(2)
+    for c in entry.clusters[2:]:
+        c.index -= 1
+    before = len(entry.all_minima())
+    # basin hopping of one step and no quenches: only the survey can find it
+    check = run_completeness(catalog, [entry], HoppingSettings(steps=1, chains=1, seed=2),
+                             survey=SurveySettings(steps=1, quenches=0, perturbations=30))[0]
+    r = check.record
+    found = [c for c in entry.all_minima() if c.found_by == "neighbourhood"]
+    assert removed.certificate in {c.certificate for c in found}
+    assert r["added_by_neighbourhood_only"] == len(found) == r["minima_after"] - before
+    # the closure displaced what it found: a second round, and more trials than the first
+    assert r["nbhd_rounds"] >= 2 and r["nbhd_trials"] > 30 * before
+    assert r["nbhd_perturbations"] == 30 and r["nbhd_step_size"] == SurveySettings.perturbation_step
+
+
+def test_the_check_with_the_survey_does_not_depend_on_the_workers(catalog_12_6):
+    def check(workers):
+        catalog = copy.deepcopy(catalog_12_6)
+        entries = catalog.at(6)
+        for e in entries:         # one cluster fewer in each, so that there is something to find
+            if len(e.clusters) > 3:
+                e.clusters.pop(3)
+                for c in e.clusters[3:]:
+                    c.index -= 1
+        with Pool(workers):
+            records = run_completeness(catalog, entries, HoppingSettings(chains=2, seed=7), workers,
+                                       survey=SurveySettings(effort=2, perturbations=4))
+        return [{k: v for k, v in c.record.items() if k != "ran"} for c in records], \
+            [[(m.certificate, round(m.energy, 12)) for m in c.new_minima] for c in records]
+    one, two = check(1), check(2)
+    assert one == two
+    assert sum(r["added_by_neighbourhood_only"] + r["added_by_basin_hopping"] + r["added_by_quench_only"]
+               for r in one[0]) > 0
