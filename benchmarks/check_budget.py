@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import copy
+import dataclasses
 import math
 import os
 import time
@@ -142,6 +143,18 @@ def main():
         row = b.row() + [len(r["added"]), r["by_bh"], r["by_quench_only"], r["by_nbhd_only"],
                          f"{len(r['positions'])}/{len(reference.items)}",
                          r["neither"], f"{r['seconds']:.2f}", f"{r['seconds'] / growth_s:.2f}"]
+        print(" ".join(f"{v:>14}" for v in row))
+    # per budget, over the seeds: how often it found the whole reference, and what it cost
+    print(f"\n# per budget over the seeds: runs that found all {len(reference.items)}, minima found (least, mean), check s")
+    print(" ".join(f"{h:>14}" for h in head[:5] + ["found all", "least", "mean", "check s"]))
+    budgets_of = {}
+    for b, r in runs.items():
+        budgets_of.setdefault(dataclasses.replace(b, seed=0), []).append(r)
+    for b, rs in budgets_of.items():
+        found = [len(r["positions"]) for r in rs]
+        secs = [r["seconds"] for r in rs]
+        row = b.row()[:5] + [f"{sum(f == len(reference.items) for f in found)}/{len(rs)}", min(found),
+                             f"{sum(found) / len(found):.1f}", f"{min(secs):.2f}-{max(secs):.2f}"]
         print(" ".join(f"{v:>14}" for v in row))
     # the reference minima the runs found least often: the hard ones, where a budget falls short
     print("\n# each reference minimum that some run missed: how many runs found it, and the runs that missed it "

@@ -152,7 +152,7 @@ class SurveySettings(_Settings):
     Gaussians of std `perturbation_step` (sigma_LL), and every new minimum in turn
     (perturbations = 0: no third search)."""
 
-    effort: float = 12.0
+    effort: float = 25.0
     steps: int | None = None
     quenches: int | None = None
     packing: float = 0.3
