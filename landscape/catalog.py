@@ -18,7 +18,7 @@ Layout (documented in README.md):
                          n_unstable, n_fragmented, n_unknown, created; datasets index,
                          count, probability, stderr (K,), unknown_positions (U,N,2),
                          unknown_certificates (U,)
-      attrs complete_*   results of the basin-hopping completeness check (complete_history: all)
+      attrs complete_*   results of the completeness check (complete_history: all)
       transition_states/ attrs connect_* (search settings and statistics); datasets positions
                          (T,N,2), species, energy, hessian_eigenvalues (T,2N), negative_eigenvalue,
                          gradient_max, certificate, end0_/end1_ kind, index, variant, energy,

@@ -8,7 +8,8 @@ from landscape.errors import InputError
 from landscape.settings import (CoolingSettings, GrowthSettings, HoppingSettings, SurveySettings, InsertionSettings,
                                 MinimiserSettings, QuenchSettings, check_seed)
 
-ALL = [MinimiserSettings, GrowthSettings, HoppingSettings, QuenchSettings, CoolingSettings, InsertionSettings]
+ALL = [MinimiserSettings, GrowthSettings, HoppingSettings, SurveySettings, QuenchSettings, CoolingSettings,
+       InsertionSettings]
 
 
 @pytest.mark.parametrize("kind", ALL)
@@ -43,6 +44,10 @@ def test_messages_name_the_range_and_option():
         InsertionSettings(order="LLX")
     with pytest.raises(InputError, match="exceeds 1e9"):
         HoppingSettings(steps=10**8, chains=100)
+    with pytest.raises(InputError, match=r"perturbations \(--perturbations\) must be an integer"):
+        SurveySettings(perturbations=2.5)
+    with pytest.raises(InputError, match="--perturbation-step"):
+        SurveySettings(perturbation_step=0)
 
 
 @pytest.mark.parametrize("seed", [-1, 2**63, 2**70, 1.5, "3", True])
@@ -59,6 +64,7 @@ def test_cli_defaults_are_the_dataclass_defaults():
         (h.chains, h.step_size, h.temperature, h.swap_probability, h.pull, h.seed)
     # the budget: from --effort unless --steps / --quenches fix it
     assert (args.effort, args.steps, args.quenches, args.packing) == (s.effort, s.steps, s.quenches, s.packing)
+    assert (args.perturbations, args.perturbation_step) == (s.perturbations, s.perturbation_step)
 
 
 def test_connect_lengths_follow_the_well():
