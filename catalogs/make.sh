@@ -21,8 +21,9 @@ for spec in "12,6 jkr" "15,8 jkr" "20,10 jkr" "30,50 jkr" "12,6 cubic" "12,6 uni
     clusters build --potential "$1" --mixing "$2" --nmax 8 --effort 50 --perturbations 0 --seed 1 --quiet
 done
 clusters build --potential 12,6 --mixing jkr --nmax 9 --effort 50 --perturbations 0 --seed 1 --quiet
-# the neighbourhood survey's two additions to cubic N = 8 (2026-12-17)
+# the neighbourhood survey's additions to cubic N = 8 and (12,6) JKR N = 9 (2026-12-17)
 clusters complete catalogs/lj12-6_cubic.h5 --n 8 --seed 1 --perturbations 60 --quiet
+clusters complete catalogs/lj12-6_jkr.h5 --n 9 --seed 2 --perturbations 60 --quiet
 for name in lj12-6_jkr lj30-50_jkr; do
     f=catalogs/$name.h5
     echo "=== samples of $f"
