@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from landscape.cli import main
+from landscape.settings import SurveySettings
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 SHIPPED_12_6 = os.path.join(ROOT, "catalogs", "lj12-6_jkr.h5")
@@ -257,6 +258,9 @@ def test_build_to_eight_checks_each_size_by_default_and_plots_saturation(capsys,
         record = catalog.entries[(n, 0)].completeness
         assert record["quench_runs"] == 300 and record["steps_total"] == 120
         assert len(record["saturation_quench_trials"]) == len(record["saturation_quench_minima"]) > 1
+        # the third search by default: every catalogued minimum displaced the default number of times
+        k = SurveySettings.perturbations
+        assert record["nbhd_perturbations"] == k and record["nbhd_trials"] >= k * record["minima_before"]
     png = tmp_path / "sat.png"
     code, out, _ = run(capsys, "plot", str(path), "--kind", "saturation", "--out", str(png))
     assert code == 0 and png.read_bytes()[:4] == b"\x89PNG"
