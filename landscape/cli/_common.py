@@ -96,8 +96,8 @@ def add_hopping_options(p):
     """The completeness check's options: its budget, the basin hopping, the quenches."""
     d, s = HoppingSettings, SurveySettings
     p.add_argument("--effort", type=float, default=s.effort,
-                   help=f"trials of each search per catalogued minimum of the composition, at least "
-                        f"{s.MIN_TRIALS} (default {s.effort:g})")
+                   help=f"trials of basin hopping and of the random quenches per catalogued minimum of the "
+                        f"composition, at least {s.MIN_TRIALS} each (default {s.effort:g})")
     p.add_argument("--steps", type=int, default=None, help="basin-hopping steps per chain (default: from --effort)")
     p.add_argument("--quenches", type=int, default=None,
                    help="random quenches per composition, the second search (default: from --effort; 0 = none)")

@@ -38,7 +38,7 @@ def completeness_report(entries, checks, hopping, survey) -> str:
             lines.append(f"{e.name}: catalogued clusters basin hopping did not visit: {c.record['unvisited_clusters']}")
     found = sum(len(c.new_minima) for c in checks)
     lines.append(f"\n{'no minimum outside the catalogue was found' if not found else f'{found} new minima added'}; "
-                 + (f"budget: {survey.effort:g} trials of each search per catalogued minimum (at least "
+                 + (f"budget: {survey.effort:g} trials of basin hopping and of the quenches per catalogued minimum (at least "
                     f"{survey.MIN_TRIALS})" if survey.steps is None or survey.quenches is None else "fixed budget")
                  + f", basin hopping in {hopping.chains} chains, quenches at packing {survey.packing}"
                  + (f", neighbourhood survey: {survey.perturbations} displacements (std {survey.perturbation_step:g}) "
