@@ -155,7 +155,7 @@ class CheckPlan:
     chains: list
     blocks: list
     perturbations: int = 0
-    perturbation_step: float = 0.0
+    perturbation_step: float = SurveySettings.perturbation_step
     neighbourhood: list = dataclasses.field(default_factory=list)
 
     @property

@@ -29,9 +29,9 @@ def add_arguments(p):
     p.add_argument("--fresh", action="store_true",
                    help="grow everything again and replace --out (its completeness results and samples are dropped)")
     p.add_argument("--complete", action=argparse.BooleanOptionalAction, default=None,
-                   help=f"check each size for minima growth missed (basin hopping, random quenches, the neighbourhood "
-                        f"survey) before the "
-                        f"next size grows from it (default: on when N >= {AUTO_COMPLETE_FROM})")
+                   help=f"check each size for minima growth missed (basin hopping, random quenches, the "
+                        f"neighbourhood survey) before the next size grows from it (default: on when N >= "
+                        f"{AUTO_COMPLETE_FROM})")
     add_hopping_options(p)
 
 
