@@ -2,7 +2,7 @@
 
     python benchmarks/check_budget.py [--n 8] [--efforts 8,12,16,25,50] [--seeds 1,2,3]
                                       [--step-sizes 0.35] [--chains 4] [--perturbations 0]
-                                      [--quench-efforts E,...]
+                                      [--quench-efforts E,...] [--against CATALOG]
                                       [--potential 12,6] [--mixing jkr] [--workers 2]
 
 The build of `clusters build --complete` up to size N - 1 (growth, then the check of each
@@ -14,7 +14,8 @@ the effort unless --quench-efforts lists others: then the effort is basin hoppin
 per run, the minima it adds (the growth's misses it finds; by basin hopping, by the random
 quenches alone, by the neighbourhood survey alone), the catalogued minima neither search reached, and its wall time.  The
 reference set is every minimum that any of the runs added: a run's 'share' is how many of
-those it found.  Nothing is written to catalogs/.
+those it found.  --against: which of the reference minima a catalogue (a shipped file) holds,
+and which of its own additions no run found.  Nothing is written to catalogs/.
 
 Why: at N = 8 the growth misses minima that only the check finds, and the check's cost is
 proportional to its effort; this table is the trade between the two that a default
@@ -120,6 +121,9 @@ def main():
     ap.add_argument("--potential", default="12,6")
     ap.add_argument("--mixing", default="jkr")
     ap.add_argument("--workers", type=int, default=os.cpu_count())
+    ap.add_argument("--against", default=None, metavar="CATALOG",
+                    help="a catalogue of the same potential (a shipped file): which of the reference minima it "
+                         "holds, and which of its own additions at size N no run found")
     args = ap.parse_args()
     budgets = [Budget(effort, q, step, chains, k, seed)
                for step in numbers(args.step_sizes) for chains in numbers(args.chains, int)
@@ -166,6 +170,32 @@ def main():
             missed = " ".join("/".join(str(v) for v in b.row()) for b, r in runs.items() if k not in r["positions"])
             n_s = int((c.species == 0).sum())
             print(f"{composition_name(n_s, c.n - n_s):>14} {c.energy:>14.8f} {f'{found_by}/{len(runs)}':>14}  {missed}")
+    if args.against:
+        compare_with(args.against, grown, args.n, reference)
+
+
+def compare_with(path: str, grown, n: int, reference: MinimaIndex) -> None:
+    """Which reference minima the catalogue at `path` holds at size n, and which minima it holds
+    beyond the grown catalogue that no run found (the catalogue's same-minimum rule)."""
+    from landscape.catalog import read_catalog
+    other = read_catalog(path)
+    held = MinimaIndex(grown.settings.energy_tol, grown.settings.geometry_tol)
+    grown_index = MinimaIndex(grown.settings.energy_tol, grown.settings.geometry_tol)
+    for e in grown.at(n):
+        for c in e.all_minima():
+            grown_index.add(c)
+    extra = [c for e in other.at(n) for c in e.all_minima() if grown_index.add(c)[1]]
+    for c in extra:
+        held.add(c)
+    missing = [c for c in reference.items if held.add(c)[1]]
+    unfound = [c for c in extra if reference.add(c)[1]]
+    print(f"\n# {path}: {len(extra)} minima at N = {n} beyond the grown catalogue; "
+          f"{len(missing)} of the {len(reference.items) - len(unfound)} reference minima it lacks, "
+          f"{len(unfound)} of its own no run found")
+    for label, group in (("lacks", missing), ("no run found", unfound)):
+        for c in group:
+            n_s = int((c.species == 0).sum())
+            print(f"  {label}: {composition_name(n_s, c.n - n_s)} U = {c.energy:.8f}")
 
 
 if __name__ == "__main__":
