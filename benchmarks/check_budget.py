@@ -103,6 +103,12 @@ def check_once(grown, n: int, budget: Budget, workers: int) -> dict:
             "neither": sum(check.record["catalogued_reached_by_neither"] for check in checks)}
 
 
+def composition_of(cluster) -> str:
+    """'4S4L' for a cluster of 4 small and 4 large bubbles."""
+    n_s = int((cluster.species == 0).sum())
+    return composition_name(n_s, cluster.n - n_s)
+
+
 def numbers(text: str | None, kind=float) -> list:
     return [None] if text is None else [kind(v) for v in text.split(",")]
 
@@ -134,7 +140,7 @@ def main():
     minima = sum(len(e.all_minima()) for e in grown.at(args.n))
     runs = {b: check_once(grown, args.n, b, args.workers) for b in budgets}
     # one minimum across runs by the catalogue's own same-minimum rule
-    reference = MinimaIndex(grown.settings.energy_tol, grown.settings.geometry_tol)
+    reference = MinimaIndex.of((), grown.settings)
     for r in runs.values():
         r["positions"] = {reference.add(c)[0] for c in r["added"]}
     print(f"# check of N = {args.n}, LJ({args.potential}) {args.mixing}, {args.workers} workers, on the grown catalogue "
@@ -168,8 +174,7 @@ def main():
         found_by = sum(k in r["positions"] for r in runs.values())
         if found_by < len(runs):
             missed = " ".join("/".join(str(v) for v in b.row()) for b, r in runs.items() if k not in r["positions"])
-            n_s = int((c.species == 0).sum())
-            print(f"{composition_name(n_s, c.n - n_s):>14} {c.energy:>14.8f} {f'{found_by}/{len(runs)}':>14}  {missed}")
+            print(f"{composition_of(c):>14} {c.energy:>14.8f} {f'{found_by}/{len(runs)}':>14}  {missed}")
     if args.against:
         compare_with(args.against, grown, args.n, reference)
 
@@ -179,14 +184,9 @@ def compare_with(path: str, grown, n: int, reference: MinimaIndex) -> None:
     beyond the grown catalogue that no run found (the catalogue's same-minimum rule)."""
     from landscape.catalog import read_catalog
     other = read_catalog(path)
-    held = MinimaIndex(grown.settings.energy_tol, grown.settings.geometry_tol)
-    grown_index = MinimaIndex(grown.settings.energy_tol, grown.settings.geometry_tol)
-    for e in grown.at(n):
-        for c in e.all_minima():
-            grown_index.add(c)
+    grown_index = MinimaIndex.of([c for e in grown.at(n) for c in e.all_minima()], grown.settings)
     extra = [c for e in other.at(n) for c in e.all_minima() if grown_index.add(c)[1]]
-    for c in extra:
-        held.add(c)
+    held = MinimaIndex.of(extra, grown.settings)
     missing = [c for c in reference.items if held.add(c)[1]]
     unfound = [c for c in extra if reference.add(c)[1]]
     print(f"\n# {path}: {len(extra)} minima at N = {n} beyond the grown catalogue; "
@@ -194,8 +194,7 @@ def compare_with(path: str, grown, n: int, reference: MinimaIndex) -> None:
           f"{len(unfound)} of its own no run found")
     for label, group in (("lacks", missing), ("no run found", unfound)):
         for c in group:
-            n_s = int((c.species == 0).sum())
-            print(f"  {label}: {composition_name(n_s, c.n - n_s)} U = {c.energy:.8f}")
+            print(f"  {label}: {composition_of(c)} U = {c.energy:.8f}")
 
 
 if __name__ == "__main__":

@@ -33,7 +33,7 @@ from enumerate.completeness import plan_checks, run_completeness, run_search
 from landscape.basin import ChainTask
 from landscape.catalog import read_catalog
 from landscape.minimize import quench
-from landscape.neighbourhood import NeighbourhoodBlock
+from landscape.neighbourhood import NeighbourhoodBlock, displaced_copies
 from landscape.parallel import Pool
 from landscape.sampling import block_starts
 from landscape.settings import HoppingSettings, SurveySettings
@@ -70,9 +70,7 @@ def minimise_only(task) -> int:
         return hopping.steps
     if isinstance(task, NeighbourhoodBlock):
         # the first round's displacements (the closure's later rounds are a few new minima's)
-        rng = np.random.default_rng(task.block)
-        copies = np.repeat(task.starts, task.perturbations, axis=0)
-        copies += rng.normal(0.0, task.step_size, copies.shape)
+        copies = displaced_copies(task.starts, task.perturbations, task.step_size, np.random.default_rng(task.block))
         task.classifier.quench(copies, task.species, task.pull)
         return copies.shape[0]
     task.classifier.quench(block_starts(task), task.species, task.quench.pull)

@@ -59,16 +59,23 @@ class NeighbourhoodResult:
     fragmented: int = 0
 
 
+def displaced_copies(minima: np.ndarray, perturbations: int, step_size: float, rng) -> np.ndarray:
+    """`perturbations` copies of each row of minima (M, 2N), in row order, every coordinate
+    displaced by a Gaussian of std step_size: (M * perturbations, 2N)."""
+    copies = np.repeat(np.asarray(minima, dtype=np.float64), perturbations, axis=0)
+    copies += rng.normal(0.0, step_size, copies.shape)
+    return copies
+
+
 def survey_block(task: NeighbourhoodBlock) -> NeighbourhoodResult:
     """Worker: the closure of one block (module docstring)."""
     classifier, species = task.classifier, np.asarray(task.species, dtype=np.int64)
     rng = np.random.default_rng(np.random.SeedSequence(task.seed).spawn(task.n_blocks)[task.block])
-    found = MinimaIndex(classifier.settings.energy_tol, classifier.settings.geometry_tol)
+    found = MinimaIndex.of((), classifier.settings)
     result = NeighbourhoodResult()
     frontier = np.asarray(task.starts, dtype=np.float64)
     while frontier.shape[0]:
-        copies = np.repeat(frontier, task.perturbations, axis=0)
-        copies += rng.normal(0.0, task.step_size, copies.shape)
+        copies = displaced_copies(frontier, task.perturbations, task.step_size, rng)
         xs, us, gs = classifier.quench(copies, species, task.pull)
         result.trials += copies.shape[0]
         result.rounds += 1
