@@ -2,7 +2,8 @@
 
     python benchmarks/check_budget.py [--n 8] [--efforts 8,12,16,25,50] [--seeds 1,2,3]
                                       [--step-sizes 0.35] [--chains 4] [--perturbations 0]
-                                      [--quench-efforts E,...] [--against CATALOG]
+                                      [--quench-efforts E,...] [--newton-from 1e-6,1e-2]
+                                      [--against CATALOG]
                                       [--potential 12,6] [--mixing jkr] [--workers 2]
 
 The build of `clusters build --complete` up to size N - 1 (growth, then the check of each
@@ -10,7 +11,8 @@ size), then the growth of size N, timed.  On copies of that grown catalogue, the
 size N runs at each effort (trials of each search per catalogued minimum), basin-hopping
 step size and chains (the defaults unless --step-sizes, --chains list others), neighbourhood
 survey's displacements per minimum (--perturbations; 0: no survey), random-quench effort (the same as
-the effort unless --quench-efforts lists others: then the effort is basin hopping's alone) and seed:
+the effort unless --quench-efforts lists others: then the effort is basin hopping's alone), where the
+trials' L-BFGS hands over to Newton (--newton-from; SurveySettings.newton_from) and seed:
 per run, the minima it adds (the growth's misses it finds; by basin hopping, by the random
 quenches alone, by the neighbourhood survey alone), the catalogued minima neither search reached, and its wall time.  The
 reference set is every minimum that any of the runs added: a run's 'share' is how many of
@@ -72,18 +74,20 @@ def grown_catalogue(potential: Potential, n: int, workers: int):
 class Budget:
     """One run's parameters: trials per catalogued minimum (basin hopping's; the quenches' when
     quench_effort is None), basin-hopping step size and chains, the neighbourhood survey's
-    displacements per minimum (0: none), seed."""
+    displacements per minimum (0: none), the trials' L-BFGS-to-Newton handover, seed."""
 
     effort: float
     quench_effort: float | None
     step_size: float
     chains: int
     perturbations: int
+    newton_from: float
     seed: int
 
     def row(self) -> list:
         q = self.effort if self.quench_effort is None else self.quench_effort
-        return [f"{self.effort:g}", f"{q:g}", f"{self.step_size:g}", self.chains, self.perturbations, self.seed]
+        return [f"{self.effort:g}", f"{q:g}", f"{self.step_size:g}", self.chains, self.perturbations,
+                f"{self.newton_from:g}", self.seed]
 
 
 def check_once(grown, n: int, budget: Budget, workers: int) -> dict:
@@ -93,7 +97,7 @@ def check_once(grown, n: int, budget: Budget, workers: int) -> dict:
     start = time.perf_counter()
     checks = run_completeness(catalog, catalog.at(n), hopping, workers,
                               survey=SplitBudget(effort=budget.effort, quench_effort=budget.quench_effort,
-                                                 perturbations=budget.perturbations))
+                                                 perturbations=budget.perturbations, newton_from=budget.newton_from))
     seconds = time.perf_counter() - start
     return {"seconds": seconds,
             "added": [c for check in checks for c in check.new_minima],
@@ -124,6 +128,8 @@ def main():
                     help="the neighbourhood survey's displacements per catalogued minimum (0: none)")
     ap.add_argument("--quench-efforts", default=None,
                     help="random quenches per catalogued minimum (default: the same as --efforts)")
+    ap.add_argument("--newton-from", default=f"{SurveySettings.newton_from:g}",
+                    help="max|grad| at which the trials' L-BFGS hands over to Newton (the catalogue's: 1e-6)")
     ap.add_argument("--potential", default="12,6")
     ap.add_argument("--mixing", default="jkr")
     ap.add_argument("--workers", type=int, default=os.cpu_count())
@@ -131,7 +137,8 @@ def main():
                     help="a catalogue of the same potential (a shipped file): which of the reference minima it "
                          "holds, and which of its own additions at size N no run found")
     args = ap.parse_args()
-    budgets = [Budget(effort, q, step, chains, k, seed)
+    budgets = [Budget(effort, q, step, chains, k, newton_from, seed)
+               for newton_from in numbers(args.newton_from)
                for step in numbers(args.step_sizes) for chains in numbers(args.chains, int)
                for k in numbers(args.perturbations, int) for effort in numbers(args.efforts)
                for q in numbers(args.quench_efforts) for seed in numbers(args.seeds, int)]
@@ -146,7 +153,7 @@ def main():
     print(f"# check of N = {args.n}, LJ({args.potential}) {args.mixing}, {args.workers} workers, on the grown catalogue "
           f"({minima} minima; growth of N = {args.n}: {growth_s:.2f} s)")
     print(f"# reference: the {len(reference.items)} minima added by any of the {len(runs)} runs below")
-    head = ["effort", "quench effort", "step size", "chains", "perturbations", "seed", "added", "by bh",
+    head = ["effort", "quench effort", "step size", "chains", "perturbations", "newton from", "seed", "added", "by bh",
             "by quench only", "by nbhd only", "share", "neither", "check s", "check/growth"]
     print(" ".join(f"{h:>14}" for h in head))
     for b, r in runs.items():
@@ -156,19 +163,19 @@ def main():
         print(" ".join(f"{v:>14}" for v in row))
     # per budget, over the seeds: how often it found the whole reference, and what it cost
     print(f"\n# per budget over the seeds: runs that found all {len(reference.items)}, minima found (least, mean), check s")
-    print(" ".join(f"{h:>14}" for h in head[:5] + ["found all", "least", "mean", "check s"]))
+    print(" ".join(f"{h:>14}" for h in head[:6] + ["found all", "least", "mean", "check s"]))
     budgets_of = {}
     for b, r in runs.items():
         budgets_of.setdefault(dataclasses.replace(b, seed=0), []).append(r)
     for b, rs in budgets_of.items():
         found = [len(r["positions"]) for r in rs]
         secs = [r["seconds"] for r in rs]
-        row = b.row()[:5] + [f"{sum(f == len(reference.items) for f in found)}/{len(rs)}", min(found),
+        row = b.row()[:6] + [f"{sum(f == len(reference.items) for f in found)}/{len(rs)}", min(found),
                              f"{sum(found) / len(found):.1f}", f"{min(secs):.2f}-{max(secs):.2f}"]
         print(" ".join(f"{v:>14}" for v in row))
     # the reference minima the runs found least often: the hard ones, where a budget falls short
     print("\n# each reference minimum that some run missed: how many runs found it, and the runs that missed it "
-          "(effort/quench effort/step size/chains/perturbations/seed)")
+          "(effort/quench effort/step size/chains/perturbations/newton from/seed)")
     print(" ".join(f"{h:>14}" for h in ["composition", "energy", "found by"]) + "  missed by")
     for k, c in enumerate(reference.items):
         found_by = sum(k in r["positions"] for r in runs.values())

@@ -50,10 +50,10 @@ def timed_search(task):
 
 
 @njit(cache=True)
-def quench_each(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull):
+def quench_each(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull, newton_from):
     """minimize.quench on every row of starts (K, 2N), one at a time as a chain's steps are."""
     for k in range(starts.shape[0]):
-        quench(starts[k], species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull)
+        quench(starts[k], species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull, newton_from)
 
 
 def minimise_only(task) -> int:
@@ -66,7 +66,7 @@ def minimise_only(task) -> int:
         x = np.ascontiguousarray(task.start_positions, dtype=np.float64).ravel()
         starts = x + rng.normal(0.0, hopping.step_size, (hopping.steps, x.shape[0]))
         quench_each(starts, np.asarray(task.species, dtype=np.int64), *tables, m.gradient_tol, m.max_iterations,
-                    m.max_step, hopping.pull)
+                    m.max_step, hopping.pull, m.newton_from)
         return hopping.steps
     if isinstance(task, NeighbourhoodBlock):
         # the first round's displacements (the closure's later rounds are a few new minima's)

@@ -56,10 +56,11 @@ def main():
         starts = np.random.default_rng(0).uniform(0.0, 4.0, (4000, 2 * species.size))
 
         def quench():
-            return quench_batch(starts, species, *tables, ms.gradient_tol, ms.max_iterations, ms.max_step, 0.02)
+            return quench_batch(starts, species, *tables, ms.gradient_tol, ms.max_iterations, ms.max_step, 0.02,
+                                ms.newton_from)
 
         minima = quench_batch(starts[:200], species, *tables, ms.gradient_tol, ms.max_iterations, ms.max_step,
-                              0.02)[0]
+                              0.02, ms.newton_from)[0]
         _energy_calls(minima, species, *tables, 1)
         t_energy = best_of_three(lambda: _energy_calls(minima, species, *tables, 500))
         t_quench = best_of_three(quench)

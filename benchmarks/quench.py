@@ -3,7 +3,8 @@
     python benchmarks/quench.py [--runs 20000] [--potential 12,6]
 
 'kernel' times landscape.minimize.quench_batch alone (L-BFGS + Newton to
-max|grad| < 1e-10), 'sample' the whole quench protocol with classification
+max|grad| < 1e-10; L-BFGS hands over at 1e-6, the catalogue's minimiser, and in a second row
+at 1e-2, the completeness check's trials: SurveySettings.newton_from), 'sample' the whole quench protocol with classification
 (clusters sample --protocol quench), after a 500-run warm-up sample that loads the
 kernels (a one-off per process, about a second).  Two cores: two worker processes on
 independent halves, wall time.  If pele is importable, its compiled L-BFGS
@@ -26,6 +27,9 @@ from landscape.composition import species_array
 from landscape.batch_minimize import quench_batch
 from landscape.potential import Potential, parse_exponents
 from landscape.sampling import box_side, sample_quench
+from landscape.settings import MinimiserSettings, SurveySettings
+
+NEWTON_FROM = MinimiserSettings.newton_from     # the catalogue's minimiser, every sample's
 
 
 def starts_for(n_s, n_l, potential, runs, seed=0):
@@ -37,24 +41,25 @@ def starts_for(n_s, n_l, potential, runs, seed=0):
 REPEATS = 3   # every rate is the best of three runs: this shared machine's timings scatter by ~20 %
 
 
-def kernel_quencher(potential, species, starts, pull=0.0):
-    """A function that quenches `starts` once with the kernel: (per second, share converged)."""
-    quench_batch(starts[:4], species, *potential.tables(), 1e-10, 10000, 0.1, pull)   # compile / load
+def kernel_quencher(potential, species, starts, pull=0.0, newton_from=NEWTON_FROM):
+    """A function that quenches `starts` once with the kernel, L-BFGS handing over to Newton at
+    max|grad| < newton_from: (per second, share converged)."""
+    quench_batch(starts[:4], species, *potential.tables(), 1e-10, 10000, 0.1, pull, newton_from)   # compile / load
 
     def once():
         t = time.perf_counter()
-        _, _, g, _ = quench_batch(starts, species, *potential.tables(), 1e-10, 10000, 0.1, pull)
+        _, _, g, _ = quench_batch(starts, species, *potential.tables(), 1e-10, 10000, 0.1, pull, newton_from)
         return len(starts) / (time.perf_counter() - t), float(np.mean(g < 1e-10))
     return once
 
 
 def _half(args):
     potential, species, starts = args
-    quench_batch(starts, species, *potential.tables(), 1e-10, 10000, 0.1, 0.0)
+    quench_batch(starts, species, *potential.tables(), 1e-10, 10000, 0.1, 0.0, NEWTON_FROM)
 
 
 def kernel_rate_two_cores(potential, species, starts):
-    quench_batch(starts[:4], species, *potential.tables(), 1e-10, 10000, 0.1, 0.0)
+    quench_batch(starts[:4], species, *potential.tables(), 1e-10, 10000, 0.1, 0.0, NEWTON_FROM)
     halves = [(potential, species, starts[0::2]), (potential, species, starts[1::2])]
     ctx = multiprocessing.get_context("fork")
     with ctx.Pool(2) as pool:
@@ -130,19 +135,22 @@ def main():
         catalog = read_catalog(f"catalogs/{potential.name()}.h5")
         entry = catalog.entries[(n_s, n_l)]
         kernel = kernel_quencher(potential, species, starts)
+        check_kernel = kernel_quencher(potential, species, starts, newton_from=SurveySettings.newton_from)
         # the kernels' first call in a process loads them from numba's cache (about a second,
         # once per process): a small sample of another seed first, so that the rate is the rate
         sample_quench(entry, potential, catalog.settings, 500, 2, "warm-up", workers=1)
         samples = [sample_quencher(entry, potential, catalog.settings, args.runs // 2, w) for w in (1, 2)]
         pele, note = pele_quencher(potential, species, starts[: max(2000, args.runs // 10)])
-        (one, sampled_one, sampled_two, *pele_best), (conv, classified, _, *pele_conv) = best_alternating(
-            kernel, *samples, *([pele] if pele else []))
+        (one, check_one, sampled_one, sampled_two, *pele_best), (conv, check_conv, classified, _, *pele_conv) = \
+            best_alternating(kernel, check_kernel, *samples, *([pele] if pele else []))
         pele_rate = pele_best[0] if pele else None
         if pele:
             note = f"converged {pele_conv[0]:.3f} ({note})"
         two = kernel_rate_two_cores(potential, species, starts)
         rows.append((f"{n_s}S{n_l}L", "kernel, 1 core", one, f"converged {conv:.4f} (max|grad| < 1e-10)"))
         rows.append((f"{n_s}S{n_l}L", "kernel, 2 cores", two, ""))
+        rows.append((f"{n_s}S{n_l}L", f"kernel, Newton from {SurveySettings.newton_from:g}, 1 core", check_one,
+                     f"converged {check_conv:.4f} (the completeness check's trials)"))
         for workers, rate in ((1, sampled_one), (2, sampled_two)):
             rows.append((f"{n_s}S{n_l}L", f"sample with classification, {workers} core(s)", rate,
                          f"{classified:.0f} classified"))
@@ -150,6 +158,8 @@ def main():
         rows.append((name, "pele LBFGS_CPP + BLJCut, 1 core", pele_rate, note))
         if pele_rate:
             rows.append((name, "ratio kernel/pele (1 core)", one / pele_rate, ""))
+            rows.append((name, f"ratio kernel, Newton from {SurveySettings.newton_from:g}/pele", check_one / pele_rate,
+                         ""))
             rows.append((name, "ratio classified sample/pele (1 core)", sampled_one / pele_rate, ""))
     print(f"# quench throughput, LJ({args.potential}) {potential.mixing}, {args.runs} random starts, box packing 0.3")
     print(f"{'composition':<12} {'what':<44} {'per second':>12}  note")

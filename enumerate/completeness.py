@@ -157,6 +157,7 @@ class CheckPlan:
     perturbations: int = 0
     perturbation_step: float = SurveySettings.perturbation_step
     neighbourhood: list = dataclasses.field(default_factory=list)
+    newton_from: float = SurveySettings.newton_from
 
     @property
     def tasks(self) -> list:
@@ -165,16 +166,18 @@ class CheckPlan:
 
 def plan_check(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettings, quenches: int = 0,
                quench: QuenchSettings = QuenchSettings(), perturbations: int = 0,
-               perturbation_step: float = SurveySettings.perturbation_step) -> CheckPlan:
+               perturbation_step: float = SurveySettings.perturbation_step,
+               newton_from: float = SurveySettings.newton_from) -> CheckPlan:
     """The basin-hopping chains, the blocks of `quenches` random quenches and the blocks of the
-    neighbourhood survey (`perturbations` displacements of each minimum), all with seed hopping.seed."""
-    classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings)
+    neighbourhood survey (`perturbations` displacements of each minimum), all with seed hopping.seed
+    and one classifier whose quenches hand over from L-BFGS to Newton at newton_from."""
+    classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings, newton_from)
     chains = chain_tasks(entry, classifier, hopping)
     blocks = survey_tasks(entry, classifier, quenches, hopping.seed, quench) if quenches else []
     neighbourhood = neighbourhood_blocks(entry, classifier, perturbations, perturbation_step, hopping.pull,
                                          hopping.seed)
     return CheckPlan(entry, hopping, quenches, quench, chains, blocks, perturbations, perturbation_step,
-                     neighbourhood)
+                     neighbourhood, newton_from)
 
 
 def only_found_by(union: MinimaIndex, minima: list, search: str) -> list:
@@ -231,6 +234,7 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
         "minima_after": minima_before + len(new),
         "added_by_basin_hopping": len(report.new_clusters),
         "added_by_quench_only": len(quench_only),
+        "trial_newton_from": plan.newton_from,
         "ran": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
     }
     if survey is not None:
@@ -278,7 +282,7 @@ def plan_checks(catalog: Catalog, entries: list[CompositionEntry], hopping: Hopp
         chains = dataclasses.replace(hopping, steps=survey.steps_for(minima, hopping.chains))
         quench = QuenchSettings(packing=survey.packing, pull=hopping.pull)
         plans.append(plan_check(catalog, entry, chains, survey.quenches_for(minima), quench, survey.perturbations,
-                                survey.perturbation_step))
+                                survey.perturbation_step, survey.newton_from))
     return plans
 
 

@@ -55,9 +55,9 @@ class ChainResult:
 
 @njit(cache=True)
 def hop_until_miss(x, u, current, step, rng, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull,
-                   step_size, temperature, swap_probability, r_contact, slot_hash, slot_keys, slot_cert, cand_start,
-                   cand_energy, cand_fp, cand_item, energy_tol, geometry_tol, item_cluster, visits, first_step,
-                   rejected):
+                   newton_from, step_size, temperature, swap_probability, r_contact, slot_hash, slot_keys, slot_cert,
+                   cand_start, cand_energy, cand_fp, cand_item, energy_tol, geometry_tol, item_cluster, visits,
+                   first_step, rejected):
     """Steps step, step + 1, ... of one chain from minimum x (2N,) of energy u (catalogue index
     `current`), in the kernel as long as each quench ends fragmented, unconverged or in a
     catalogued minimum (landscape.known_minima.look_up); writes visits (steps,), first_step
@@ -75,7 +75,7 @@ def hop_until_miss(x, u, current, step, rng, species, sigma, eps, r_cut, m, n, g
             y[2 * i], y[2 * i + 1], y[2 * j], y[2 * j + 1] = x[2 * j], x[2 * j + 1], x[2 * i], x[2 * i + 1]
         else:
             y += rng.normal(0.0, step_size, y.shape)
-        y, uy, gy, _ = quench(y, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull)
+        y, uy, gy, _ = quench(y, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull, newton_from)
         r = pair_distances(y)
         connected, key, _ = graph_key(r, species, r_contact)
         code = look_up(connected, gy, gtol, key, fingerprint_of(r, species) if connected else np.empty(0), uy,
@@ -121,7 +121,7 @@ def run_chain(task: ChainTask) -> ChainResult:
     while step < hopping.steps:
         step, x, u, current, y, uy, gy = hop_until_miss(
             x, u, current, step, rng, species, *classifier.potential.tables(), m.gradient_tol, m.max_iterations,
-            m.max_step, hopping.pull, hopping.step_size, hopping.temperature, hopping.swap_probability,
+            m.max_step, hopping.pull, m.newton_from, hopping.step_size, hopping.temperature, hopping.swap_probability,
             classifier.potential.r_inflection, *known.arrays(), known.item_cluster, result.visits, first_step, rejected)
         if step == hopping.steps:
             break

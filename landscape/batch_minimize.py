@@ -241,14 +241,14 @@ def lbfgs_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_st
 
 
 @njit(cache=True)
-def quench_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull):
+def quench_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull, newton_from):
     """minimize.quench for every row of starts (M, 2N), the same bits.
     Returns (x (M, 2N), U (M,), max|grad| (M,), status (M,))."""
     if pull > 0.0:
         xs = lbfgs_batch(starts, species, sigma, eps, r_cut, m, n, 1e-3, max_iter, max_step, pull)[0]
     else:
         xs = starts.copy()
-    xs, us, gs, its, status = lbfgs_batch(xs, species, sigma, eps, r_cut, m, n, max(gtol, 1e-6), max_iter,
+    xs, us, gs, its, status = lbfgs_batch(xs, species, sigma, eps, r_cut, m, n, max(gtol, newton_from), max_iter,
                                           max_step, 0.0)
     for k in range(xs.shape[0]):
         xs[k], us[k], gs[k], _, status[k] = finish_minimize(xs[k], us[k], gs[k], its[k], status[k], species, sigma,

@@ -8,6 +8,7 @@ catalogue was grown with.
 """
 from __future__ import annotations
 
+import dataclasses
 import uuid
 from dataclasses import dataclass
 
@@ -39,7 +40,7 @@ def cluster_from_minimum(x: np.ndarray, u: float, gmax: float, species: np.ndarr
 def relax(x0: np.ndarray, species: np.ndarray, potential: Potential, settings: MinimiserSettings):
     """Minimise x0, shape (2N,), and judge it.  Returns (verdict, Cluster or None)."""
     x, u, gmax, _, _ = minimize(x0, species, *potential.tables(), settings.gradient_tol, settings.max_iterations,
-                                settings.max_step)
+                                settings.max_step, settings.newton_from)
     return judge(x, u, gmax, species, potential, settings)
 
 
@@ -69,7 +70,7 @@ class Relaxer:
         from landscape.graph_keys import block_keys
         m = self.settings.minimiser
         x, u, gmax, _, _ = minimize(x0, self.species, *self.potential.tables(), m.gradient_tol, m.max_iterations,
-                                    m.max_step)
+                                    m.max_step, m.newton_from)
         if not gmax < m.gradient_tol:
             return judge(x, u, gmax, self.species, self.potential, m)
         _, keys, _, fps = block_keys(x[None, :], self.species, self.potential.r_inflection)
@@ -126,14 +127,19 @@ class Classifier:
 
     index: the composition's minima (representatives and variants); n_clusters: how many
     clusters (representatives) it has; settings: the catalogue's GrowthSettings
-    (minimiser, MS test and same-minimum tolerances)."""
+    (minimiser, MS test and same-minimum tolerances); newton_from: where this classifier's
+    quenches hand over from L-BFGS to Newton (default: the catalogue minimiser's, 1e-6; the
+    completeness check's trials use SurveySettings.newton_from)."""
 
-    def __init__(self, index: MinimaIndex, n_clusters: int, potential: Potential, settings: GrowthSettings):
+    def __init__(self, index: MinimaIndex, n_clusters: int, potential: Potential, settings: GrowthSettings,
+                 newton_from: float | None = None):
         self.index = index
         self.n_clusters = n_clusters
         self.potential = potential
         self.settings = settings
         self.minimiser = settings.minimiser
+        if newton_from is not None:
+            self.minimiser = dataclasses.replace(self.minimiser, newton_from=newton_from)
         self.gradient_tol = settings.gradient_tol
         self.token = uuid.uuid4().hex   # names this classifier's copies in worker processes
 
@@ -185,15 +191,17 @@ class Classifier:
         return known
 
     @classmethod
-    def for_entry(cls, entry: CompositionEntry, potential: Potential, settings: GrowthSettings) -> "Classifier":
-        return cls(MinimaIndex.of(entry.all_minima(), settings), len(entry.clusters), potential, settings)
+    def for_entry(cls, entry: CompositionEntry, potential: Potential, settings: GrowthSettings,
+                  newton_from: float | None = None) -> "Classifier":
+        return cls(MinimaIndex.of(entry.all_minima(), settings), len(entry.clusters), potential, settings, newton_from)
 
     def quench(self, starts: np.ndarray, species: np.ndarray, pull: float = 0.0):
         """Minimise starts, shape (M, 2N), with the catalogue's minimiser (first descent with the
-        centroid pull when pull > 0).  Returns (x (M, 2N), U (M,), max|grad| (M,))."""
+        centroid pull when pull > 0; L-BFGS hands over to Newton at this classifier's newton_from).
+        Returns (x (M, 2N), U (M,), max|grad| (M,))."""
         m = self.minimiser
         xs, us, gs, _ = quench_batch(starts, species, *self.potential.tables(), m.gradient_tol, m.max_iterations,
-                                     m.max_step, pull)
+                                     m.max_step, pull, m.newton_from)
         return xs, us, gs
 
     def classify(self, x: np.ndarray, u: float, gmax: float, species: np.ndarray) -> Outcome:

@@ -4,7 +4,11 @@ then Newton polish on the analytic Hessian.  Conventions as in energy.py.
 Why two stages: L-BFGS is robust far from a minimum, but its Armijo test loses
 meaning once energy changes reach round-off (|grad| ~ 1e-7); Newton steps on
 the exact Hessian, with the three trivial (rigid-body) modes projected out,
-then take max|grad| from ~1e-6 to ~1e-13 in two or three steps.
+then take max|grad| from ~1e-6 to ~1e-13 in two or three steps.  Where L-BFGS
+hands over is `newton_from` (MinimiserSettings): 1e-6 for the catalogue's
+minimiser, every stored sample's; the completeness check's trials hand over at
+1e-2 (SurveySettings.newton_from), where Newton, a few steps more, replaces about
+twenty L-BFGS iterations and reaches the same minimum (README, Performance).
 
 The truncated potential jumps at r_cut.  A line search refuses a step that
 pulls a pair outward across r_cut (the energy jumps up), so the minimiser can
@@ -328,11 +332,11 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
 
 
 @njit(cache=True)
-def minimize(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
-    """L-BFGS to max|grad| < 1e-6 (or gtol if looser), then modified Newton to
+def minimize(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, newton_from):
+    """L-BFGS to max|grad| < newton_from (or gtol if looser), then modified Newton to
     gtol; if Newton stalls (an energy step at r_cut in its way), L-BFGS takes
-    over again, up to three rounds.  Returns (x, U, max|grad|, iterations, status)."""
-    x, u, gmax, it, status = lbfgs(x0, species, sigma, eps, r_cut, m, n, max(gtol, 1e-6), max_iter, max_step)
+    over again (to 1e-6), up to three rounds.  Returns (x, U, max|grad|, iterations, status)."""
+    x, u, gmax, it, status = lbfgs(x0, species, sigma, eps, r_cut, m, n, max(gtol, newton_from), max_iter, max_step)
     return finish_minimize(x, u, gmax, it, status, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step)
 
 
@@ -357,7 +361,7 @@ def finish_minimize(x, u, gmax, total, status, species, sigma, eps, r_cut, m, n,
 
 
 @njit(cache=True)
-def quench(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull):
+def quench(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull, newton_from):
     """Minimise one starting configuration x0, shape (2N,): with pull > 0, first an L-BFGS
     descent with the harmonic pull to the centroid (to max|grad| < 1e-3), then the pull is
     switched off and the tight minimisation of `minimize` follows.
@@ -365,5 +369,5 @@ def quench(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull)
     x = x0.copy()
     if pull > 0.0:
         x, _, _, _, _ = lbfgs(x, species, sigma, eps, r_cut, m, n, 1e-3, max_iter, max_step, pull)
-    x, u, gmax, _, status = minimize(x, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step)
+    x, u, gmax, _, status = minimize(x, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, newton_from)
     return x, u, gmax, status

@@ -75,12 +75,14 @@ class MinimiserSettings(_Settings):
     zero_tol: float = 1e-8               # |lambda| <= zero_tol * lambda_max is a zero mode
     max_iterations: int = 10000          # L-BFGS iterations per minimisation
     max_step: float = 0.1                # largest bubble displacement per step, sigma_LL
+    newton_from: float = 1e-6            # L-BFGS hands over to Newton below this max|grad|, eps_LL / sigma_LL
 
     def __post_init__(self):
         _number("minimiser", "gradient_tol", self.gradient_tol, 0.0, 1e-3, low_open=True)
         _number("minimiser", "zero_tol", self.zero_tol, 1e-12, 1e-4)
         _number("minimiser", "max_iterations", self.max_iterations, 1, 10**7, integer=True)
         _number("minimiser", "max_step", self.max_step, 0.0, 1.0, low_open=True)
+        _number("minimiser", "newton_from", self.newton_from, 1e-8, 0.1)
 
 
 _MIN = MinimiserSettings()
@@ -150,7 +152,11 @@ class SurveySettings(_Settings):
     search's budget instead (quenches = 0: no second search).  The neighbourhood survey
     (landscape.neighbourhood) displaces every catalogued minimum `perturbations` times by
     Gaussians of std `perturbation_step` (sigma_LL), and every new minimum in turn
-    (perturbations = 0: no third search)."""
+    (perturbations = 0: no third search).  Every trial of the three searches minimises with
+    the catalogue's minimiser except that L-BFGS hands over to Newton at max|grad| <
+    `newton_from` (the catalogue's: 1e-6): the check only has to find minima, each is
+    polished to the catalogue's gradient tolerance and MS-tested as before, and Newton from
+    1e-2 reaches the minimum the catalogue's minimiser reaches (README, Performance)."""
 
     effort: float = 25.0
     steps: int | None = None
@@ -158,6 +164,7 @@ class SurveySettings(_Settings):
     packing: float = 0.3
     perturbations: int = 15
     perturbation_step: float = 0.2
+    newton_from: float = 1e-2
 
     MIN_TRIALS = 500
 
@@ -170,6 +177,7 @@ class SurveySettings(_Settings):
         _number("completeness", "packing", self.packing, 0.0, 0.89, low_open=True)
         _number("completeness", "perturbations", self.perturbations, 0, 10**4, integer=True)
         _number("completeness", "perturbation_step", self.perturbation_step, 0.0, 2.0, low_open=True)
+        _number("completeness", "newton_from", self.newton_from, 1e-8, 0.1)
 
     def steps_for(self, minima: int, chains: int) -> int:
         """Basin-hopping steps per chain for a composition of `minima` catalogued minima."""

@@ -60,7 +60,7 @@ def hessian_index(x: np.ndarray, species: np.ndarray, potential, zero_tol: float
 def _descend(x, direction, step, classifier, species, max_step):
     m = classifier.minimiser
     y, u, gmax, _, _ = minimize(x + step * direction, species, *classifier.potential.tables(), m.gradient_tol,
-                                m.max_iterations, max_step)
+                                m.max_iterations, max_step, m.newton_from)
     return y, classifier.classify(y, u, gmax, species)
 
 

@@ -7,7 +7,7 @@ import sys
 
 from landscape.errors import InputError
 from landscape.parallel import default_workers
-from landscape.settings import HoppingSettings, SurveySettings, check_seed
+from landscape.settings import HoppingSettings, MinimiserSettings, SurveySettings, check_seed
 
 
 def format_table(headers: list[str], rows: list[list]) -> str:
@@ -109,6 +109,9 @@ def add_hopping_options(p):
     p.add_argument("--perturbation-step", type=float, default=s.perturbation_step,
                    help=f"std of the survey's Gaussian displacement of each bubble, sigma_LL "
                         f"(default {s.perturbation_step})")
+    p.add_argument("--newton-from", type=float, default=s.newton_from,
+                   help=f"max|grad| at which the check's trials hand over from L-BFGS to Newton polish "
+                        f"(default {s.newton_from:g}; the catalogue's minimiser: {MinimiserSettings.newton_from:g})")
     p.add_argument("--chains", type=int, default=d.chains,
                    help=f"independent chains per composition (default {d.chains})")
     add_seed(p, d.seed)
@@ -130,7 +133,7 @@ def hopping_settings(args) -> HoppingSettings:
 
 def survey_settings(args) -> SurveySettings:
     return SurveySettings(args.effort, args.steps, args.quenches, args.packing, args.perturbations,
-                          args.perturbation_step)
+                          args.perturbation_step, args.newton_from)
 
 
 COMPLETE_HEADERS = ["N", "composition", "minima", "bh_reached", "q_reached", "neither", "bh_new", "q_new", "nb_new",

@@ -1,8 +1,8 @@
 """The completeness check finds what growth missed and renumbers the composition."""
 import copy
 
-from enumerate.completeness import run_completeness, saturation_curve
-from landscape.settings import HoppingSettings, SurveySettings
+from enumerate.completeness import plan_checks, run_completeness, saturation_curve
+from landscape.settings import HoppingSettings, MinimiserSettings, SurveySettings
 
 
 def test_deleted_cluster_is_found_again_and_flagged(catalog_12_6):
@@ -63,3 +63,26 @@ def test_the_budget_follows_the_catalogue():
     assert s.steps_for(400, 4) == 2500 and s.quenches_for(400) == 10_000
     fixed = SurveySettings(steps=7, quenches=0)
     assert fixed.steps_for(400, 4) == 7 and fixed.quenches_for(400) == 0
+
+
+def test_the_checks_trials_hand_over_to_newton_at_their_own_gradient(catalog_12_6):
+    # every search of the check minimises with the catalogue's minimiser but L-BFGS hands over to
+    # Newton at SurveySettings.newton_from; what a sample minimises with stays the catalogue's
+    from landscape.classify import Classifier
+    entry = catalog_12_6.entries[(3, 3)]
+    survey = SurveySettings(newton_from=3e-3)
+    plan = plan_checks(catalog_12_6, [entry], HoppingSettings(seed=1), survey)[0]
+    assert plan.chains and plan.blocks and plan.neighbourhood
+    assert {t.classifier.minimiser.newton_from for t in plan.tasks} == {3e-3}
+    assert Classifier.for_entry(entry, catalog_12_6.potential, catalog_12_6.settings).minimiser == \
+        catalog_12_6.settings.minimiser
+    assert catalog_12_6.settings.minimiser.newton_from == MinimiserSettings.newton_from
+    catalog = copy.deepcopy(catalog_12_6)
+    entry = catalog.entries[(3, 3)]
+    removed = entry.clusters.pop(0)
+    for c in entry.clusters:
+        c.index -= 1
+    check = run_completeness(catalog, [entry], HoppingSettings(chains=2, seed=3),
+                             survey=SurveySettings(steps=300, quenches=300, perturbations=0))[0]
+    assert check.record["trial_newton_from"] == SurveySettings.newton_from
+    assert removed.certificate in {c.certificate for c in check.new_minima}

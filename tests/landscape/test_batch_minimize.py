@@ -44,17 +44,18 @@ def test_a_rows_result_does_not_depend_on_its_partner():
             assert np.array_equal(a[k:k + 1], b)
 
 
-@pytest.mark.parametrize("mn, pull", [((12, 6), 0.02), ((12, 6), 0.0), ((30, 50), 0.02), ((7, 5), 0.02)])
-def test_quench_batch_is_quench_row_for_row(mn, pull):
+@pytest.mark.parametrize("mn, pull, newton_from", [((12, 6), 0.02, 1e-6), ((12, 6), 0.0, 1e-6), ((30, 50), 0.02, 1e-6),
+                                                   ((7, 5), 0.02, 1e-6), ((12, 6), 0.02, 1e-2), ((30, 50), 0.0, 1e-2)])
+def test_quench_batch_is_quench_row_for_row(mn, pull, newton_from):
     pot = Potential(*mn)
     species, starts = _starts(3, 3, 120, seed=3, side=4.0)
-    batch = quench_batch(starts, species, *pot.tables(), 1e-10, 10000, 0.1, pull)
-    rows = [quench(s, species, *pot.tables(), 1e-10, 10000, 0.1, pull) for s in starts]
+    batch = quench_batch(starts, species, *pot.tables(), 1e-10, 10000, 0.1, pull, newton_from)
+    rows = [quench(s, species, *pot.tables(), 1e-10, 10000, 0.1, pull, newton_from) for s in starts]
     _same_rows(batch, [np.array([r[k] for r in rows]) for k in range(4)])
 
 
 def test_an_empty_block():
     pot = Potential()
     species, starts = _starts(2, 2, 0, seed=4)
-    xs, us, gs, status = quench_batch(starts, species, *pot.tables(), 1e-10, 10000, 0.1, 0.02)
+    xs, us, gs, status = quench_batch(starts, species, *pot.tables(), 1e-10, 10000, 0.1, 0.02, 1e-6)
     assert xs.shape == (0, 8) and us.shape == gs.shape == status.shape == (0,)

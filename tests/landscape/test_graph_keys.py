@@ -33,7 +33,7 @@ def _reference(x, species, r_contact):
 def _configurations(potential, species, runs, seed):
     rng = np.random.default_rng(seed)
     starts = rng.uniform(0.0, 3.5, (runs, 2 * species.size))
-    minima = quench_batch(starts, species, *potential.tables(), 1e-10, 10000, 0.1, 0.02)[0]
+    minima = quench_batch(starts, species, *potential.tables(), 1e-10, 10000, 0.1, 0.02, 1e-6)[0]
     # a square lattice (ties in every criterion) and a straight chain among them
     lattice = np.array([[i % 3, i // 3] for i in range(species.size)], dtype=float).ravel() * 1.12
     chain = np.array([[i * 1.12, 0.0] for i in range(species.size)]).ravel()

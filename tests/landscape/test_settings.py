@@ -65,6 +65,7 @@ def test_cli_defaults_are_the_dataclass_defaults():
     # the budget: from --effort unless --steps / --quenches fix it
     assert (args.effort, args.steps, args.quenches, args.packing) == (s.effort, s.steps, s.quenches, s.packing)
     assert (args.perturbations, args.perturbation_step) == (s.perturbations, s.perturbation_step)
+    assert args.newton_from == s.newton_from
 
 
 def test_connect_lengths_follow_the_well():
