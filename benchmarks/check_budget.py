@@ -12,7 +12,8 @@ size N runs at each effort (trials of each search per catalogued minimum), basin
 step size and chains (the defaults unless --step-sizes, --chains list others), neighbourhood
 survey's displacements per minimum (--perturbations; 0: no survey), random-quench effort (the same as
 the effort unless --quench-efforts lists others: then the effort is basin hopping's alone), where the
-trials' L-BFGS hands over to Newton (--newton-from; SurveySettings.newton_from) and seed:
+trials' L-BFGS hands over to Newton (--newton-from; SurveySettings.newton_from) and seed (seed
+by seed, every budget in turn, so that a drift of the machine's speed hits the budgets alike):
 per run, the minima it adds (the growth's misses it finds; by basin hopping, by the random
 quenches alone, by the neighbourhood survey alone), the catalogued minima neither search reached, and its wall time.  The
 reference set is every minimum that any of the runs added: a run's 'share' is how many of
@@ -137,11 +138,12 @@ def main():
                     help="a catalogue of the same potential (a shipped file): which of the reference minima it "
                          "holds, and which of its own additions at size N no run found")
     args = ap.parse_args()
+    # seed by seed, every budget in turn: a drift of the machine's speed hits the budgets alike
     budgets = [Budget(effort, q, step, chains, k, newton_from, seed)
-               for newton_from in numbers(args.newton_from)
+               for seed in numbers(args.seeds, int) for newton_from in numbers(args.newton_from)
                for step in numbers(args.step_sizes) for chains in numbers(args.chains, int)
                for k in numbers(args.perturbations, int) for effort in numbers(args.efforts)
-               for q in numbers(args.quench_efforts) for seed in numbers(args.seeds, int)]
+               for q in numbers(args.quench_efforts)]
     potential = Potential(*parse_exponents(args.potential), args.mixing)
     grown, growth_s = grown_catalogue(potential, args.n, args.workers)
     minima = sum(len(e.all_minima()) for e in grown.at(args.n))

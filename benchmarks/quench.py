@@ -3,8 +3,8 @@
     python benchmarks/quench.py [--runs 20000] [--potential 12,6]
 
 'kernel' times landscape.minimize.quench_batch alone (L-BFGS + Newton to
-max|grad| < 1e-10; L-BFGS hands over at 1e-6, the catalogue's minimiser, and in a second row
-at 1e-2, the completeness check's trials: SurveySettings.newton_from), 'sample' the whole quench protocol with classification
+max|grad| < 1e-10, L-BFGS handing over at 1e-6 as the catalogue's minimiser does;
+benchmarks/newton_from.py times the completeness check's handover), 'sample' the whole quench protocol with classification
 (clusters sample --protocol quench), after a 500-run warm-up sample that loads the
 kernels (a one-off per process, about a second).  Two cores: two worker processes on
 independent halves, wall time.  If pele is importable, its compiled L-BFGS
@@ -27,7 +27,7 @@ from landscape.composition import species_array
 from landscape.batch_minimize import quench_batch
 from landscape.potential import Potential, parse_exponents
 from landscape.sampling import box_side, sample_quench
-from landscape.settings import MinimiserSettings, SurveySettings
+from landscape.settings import MinimiserSettings
 
 NEWTON_FROM = MinimiserSettings.newton_from     # the catalogue's minimiser, every sample's
 
@@ -135,22 +135,19 @@ def main():
         catalog = read_catalog(f"catalogs/{potential.name()}.h5")
         entry = catalog.entries[(n_s, n_l)]
         kernel = kernel_quencher(potential, species, starts)
-        check_kernel = kernel_quencher(potential, species, starts, newton_from=SurveySettings.newton_from)
         # the kernels' first call in a process loads them from numba's cache (about a second,
         # once per process): a small sample of another seed first, so that the rate is the rate
         sample_quench(entry, potential, catalog.settings, 500, 2, "warm-up", workers=1)
         samples = [sample_quencher(entry, potential, catalog.settings, args.runs // 2, w) for w in (1, 2)]
         pele, note = pele_quencher(potential, species, starts[: max(2000, args.runs // 10)])
-        (one, check_one, sampled_one, sampled_two, *pele_best), (conv, check_conv, classified, _, *pele_conv) = \
-            best_alternating(kernel, check_kernel, *samples, *([pele] if pele else []))
+        (one, sampled_one, sampled_two, *pele_best), (conv, classified, _, *pele_conv) = best_alternating(
+            kernel, *samples, *([pele] if pele else []))
         pele_rate = pele_best[0] if pele else None
         if pele:
             note = f"converged {pele_conv[0]:.3f} ({note})"
         two = kernel_rate_two_cores(potential, species, starts)
         rows.append((f"{n_s}S{n_l}L", "kernel, 1 core", one, f"converged {conv:.4f} (max|grad| < 1e-10)"))
         rows.append((f"{n_s}S{n_l}L", "kernel, 2 cores", two, ""))
-        rows.append((f"{n_s}S{n_l}L", f"kernel, Newton from {SurveySettings.newton_from:g}, 1 core", check_one,
-                     f"converged {check_conv:.4f} (the completeness check's trials)"))
         for workers, rate in ((1, sampled_one), (2, sampled_two)):
             rows.append((f"{n_s}S{n_l}L", f"sample with classification, {workers} core(s)", rate,
                          f"{classified:.0f} classified"))
@@ -158,8 +155,6 @@ def main():
         rows.append((name, "pele LBFGS_CPP + BLJCut, 1 core", pele_rate, note))
         if pele_rate:
             rows.append((name, "ratio kernel/pele (1 core)", one / pele_rate, ""))
-            rows.append((name, f"ratio kernel, Newton from {SurveySettings.newton_from:g}/pele", check_one / pele_rate,
-                         ""))
             rows.append((name, "ratio classified sample/pele (1 core)", sampled_one / pele_rate, ""))
     print(f"# quench throughput, LJ({args.potential}) {potential.mixing}, {args.runs} random starts, box packing 0.3")
     print(f"{'composition':<12} {'what':<44} {'per second':>12}  note")

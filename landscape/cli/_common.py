@@ -111,7 +111,8 @@ def add_hopping_options(p):
                         f"(default {s.perturbation_step})")
     p.add_argument("--newton-from", type=float, default=s.newton_from,
                    help=f"max|grad| at which the check's trials hand over from L-BFGS to Newton polish "
-                        f"(default {s.newton_from:g}; the catalogue's minimiser: {MinimiserSettings.newton_from:g})")
+                        f"(default {s.newton_from:g}; the catalogue's minimiser: {MinimiserSettings.newton_from:g}; "
+                        "with --pull 0 the random quenches run faster at the latter)")
     p.add_argument("--chains", type=int, default=d.chains,
                    help=f"independent chains per composition (default {d.chains})")
     add_seed(p, d.seed)
