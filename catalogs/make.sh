@@ -10,20 +10,22 @@ for spec in "12,6 jkr" "15,8 jkr" "20,10 jkr" "30,50 jkr" "12,6 cubic" "12,6 uni
 done
 for f in catalogs/lj*.h5; do
     echo "=== $f"
-    clusters complete "$f" --steps 5000 --chains 4 --quenches 0 --perturbations 0 --seed 1
+    clusters complete "$f" --steps 5000 --chains 4 --quenches 0 --perturbations 0 --newton-from 1e-6 --seed 1
 done
 # N = 8 for every potential and N = 9 for (12,6) JKR: grown from the checked size below, each new
 # size checked (basin hopping and random quenches, 50 trials of each per catalogued minimum)
 # before the next grows from it; the shipped files were made before the neighbourhood survey
-# existed, hence --perturbations 0
+# existed, hence --perturbations 0, and before the check's trials handed over to Newton at
+# 1e-2, hence --newton-from 1e-6 on every line that checks
 for spec in "12,6 jkr" "15,8 jkr" "20,10 jkr" "30,50 jkr" "12,6 cubic" "12,6 uniform"; do
     set -- $spec
-    clusters build --potential "$1" --mixing "$2" --nmax 8 --effort 50 --perturbations 0 --seed 1 --quiet
+    clusters build --potential "$1" --mixing "$2" --nmax 8 --effort 50 --perturbations 0 --newton-from 1e-6 \
+        --seed 1 --quiet
 done
-clusters build --potential 12,6 --mixing jkr --nmax 9 --effort 50 --perturbations 0 --seed 1 --quiet
+clusters build --potential 12,6 --mixing jkr --nmax 9 --effort 50 --perturbations 0 --newton-from 1e-6 --seed 1 --quiet
 # the neighbourhood survey's additions to cubic N = 8 and (12,6) JKR N = 9 (2026-12-17)
-clusters complete catalogs/lj12-6_cubic.h5 --n 8 --seed 1 --perturbations 60 --quiet
-clusters complete catalogs/lj12-6_jkr.h5 --n 9 --seed 2 --perturbations 60 --quiet
+clusters complete catalogs/lj12-6_cubic.h5 --n 8 --seed 1 --perturbations 60 --newton-from 1e-6 --quiet
+clusters complete catalogs/lj12-6_jkr.h5 --n 9 --seed 2 --perturbations 60 --newton-from 1e-6 --quiet
 for name in lj12-6_jkr lj30-50_jkr; do
     f=catalogs/$name.h5
     echo "=== samples of $f"
