@@ -162,7 +162,7 @@ class SurveySettings(_Settings):
     steps: int | None = None
     quenches: int | None = None
     packing: float = 0.3
-    perturbations: int = 15
+    perturbations: int = 60
     perturbation_step: float = 0.2
     newton_from: float = 1e-2
 
