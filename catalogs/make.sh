@@ -26,6 +26,9 @@ clusters build --potential 12,6 --mixing jkr --nmax 9 --effort 50 --perturbation
 # the neighbourhood survey's additions to cubic N = 8 and (12,6) JKR N = 9 (2026-12-17)
 clusters complete catalogs/lj12-6_cubic.h5 --n 8 --seed 1 --perturbations 60 --newton-from 1e-6 --quiet
 clusters complete catalogs/lj12-6_jkr.h5 --n 9 --seed 2 --perturbations 60 --newton-from 1e-6 --quiet
+# a 4S5L variant of N = 9 that the default check of a fresh `clusters build --nmax 9` (seed 0,
+# 2026-12-17 evening) found and no check of the shipped file reached: added from its coordinates
+clusters identify catalogs/lj12-6_jkr.h5 catalogs/additions/lj12-6_jkr_4S5L_-13.704412.csv --add
 for name in lj12-6_jkr lj30-50_jkr; do
     f=catalogs/$name.h5
     echo "=== samples of $f"
