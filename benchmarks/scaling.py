@@ -1,7 +1,7 @@
 """Cost against N: growth and completeness check, size by size, N = 2..9 (10 with --ten).
 
     python benchmarks/scaling.py [--nmax 9] [--ten] [--workers 2] [--potential 12,6] [--mixing jkr]
-                                 [--effort 12] [--perturbations 60] [--chains 4] [--no-check]
+                                 [--effort 25] [--perturbations 60] [--chains 4] [--no-check]
 
 The build of `clusters build --complete`, timed per size: the growth of every
 composition of size N from the checked size N - 1, then the completeness

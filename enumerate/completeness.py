@@ -146,38 +146,40 @@ def run_search(task):
 
 @dataclass
 class CheckPlan:
-    """The searches of one composition's check, before they run: one classifier for all."""
+    """The searches of one composition's check, before they run: one classifier for all.
+    hopping: the chains' settings with this composition's steps; quenches: its random quenches."""
 
     entry: CompositionEntry
     hopping: HoppingSettings
+    survey: SurveySettings
     quenches: int
     quench: QuenchSettings
     chains: list
     blocks: list
-    perturbations: int = 0
-    perturbation_step: float = SurveySettings.perturbation_step
-    neighbourhood: list = dataclasses.field(default_factory=list)
-    newton_from: float = SurveySettings.newton_from
+    neighbourhood: list
 
     @property
     def tasks(self) -> list:
         return self.chains + self.blocks + self.neighbourhood
 
 
-def plan_check(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettings, quenches: int = 0,
-               quench: QuenchSettings = QuenchSettings(), perturbations: int = 0,
-               perturbation_step: float = SurveySettings.perturbation_step,
-               newton_from: float = SurveySettings.newton_from) -> CheckPlan:
-    """The basin-hopping chains, the blocks of `quenches` random quenches and the blocks of the
-    neighbourhood survey (`perturbations` displacements of each minimum), all with seed hopping.seed
-    and one classifier whose quenches hand over from L-BFGS to Newton at newton_from."""
-    classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings, newton_from)
+def plan_check(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettings,
+               survey: SurveySettings) -> CheckPlan:
+    """The check of one entry with the budget `survey` gives it: hopping.steps replaced by
+    survey.steps_for, survey.quenches_for random quenches at survey.packing with hopping's pull,
+    the neighbourhood survey's survey.perturbations displacements of each minimum; all with seed
+    hopping.seed and one classifier whose quenches hand over from L-BFGS to Newton at
+    survey.newton_from."""
+    minima = len(entry.all_minima())
+    hopping = dataclasses.replace(hopping, steps=survey.steps_for(minima, hopping.chains))
+    quenches = survey.quenches_for(minima)
+    quench = QuenchSettings(packing=survey.packing, pull=hopping.pull)
+    classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings, survey.newton_from)
     chains = chain_tasks(entry, classifier, hopping)
     blocks = survey_tasks(entry, classifier, quenches, hopping.seed, quench) if quenches else []
-    neighbourhood = neighbourhood_blocks(entry, classifier, perturbations, perturbation_step, hopping.pull,
-                                         hopping.seed)
-    return CheckPlan(entry, hopping, quenches, quench, chains, blocks, perturbations, perturbation_step,
-                     neighbourhood, newton_from)
+    neighbourhood = neighbourhood_blocks(entry, classifier, survey.perturbations, survey.perturbation_step,
+                                         hopping.pull, hopping.seed)
+    return CheckPlan(entry, hopping, survey, quenches, quench, chains, blocks, neighbourhood)
 
 
 def only_found_by(union: MinimaIndex, minima: list, search: str) -> list:
@@ -234,7 +236,7 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
         "minima_after": minima_before + len(new),
         "added_by_basin_hopping": len(report.new_clusters),
         "added_by_quench_only": len(quench_only),
-        "trial_newton_from": plan.newton_from,
+        "trial_newton_from": plan.survey.newton_from,
         "ran": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
     }
     if survey is not None:
@@ -255,8 +257,8 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
         })
     if nbhd is not None:
         record.update({
-            "nbhd_perturbations": plan.perturbations,
-            "nbhd_step_size": plan.perturbation_step,
+            "nbhd_perturbations": plan.survey.perturbations,
+            "nbhd_step_size": plan.survey.perturbation_step,
             "nbhd_pull": hopping.pull,
             "nbhd_seed": hopping.seed,
             "nbhd_trials": nbhd.trials,
@@ -273,17 +275,8 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
 
 def plan_checks(catalog: Catalog, entries: list[CompositionEntry], hopping: HoppingSettings,
                 survey: SurveySettings) -> list[CheckPlan]:
-    """The plan of each entry's check, with the budget `survey` gives it: hopping.steps replaced by
-    survey.steps_for, survey.quenches_for random quenches at survey.packing with hopping's pull,
-    the neighbourhood survey's survey.perturbations displacements of each minimum."""
-    plans = []
-    for entry in entries:
-        minima = len(entry.all_minima())
-        chains = dataclasses.replace(hopping, steps=survey.steps_for(minima, hopping.chains))
-        quench = QuenchSettings(packing=survey.packing, pull=hopping.pull)
-        plans.append(plan_check(catalog, entry, chains, survey.quenches_for(minima), quench, survey.perturbations,
-                                survey.perturbation_step, survey.newton_from))
-    return plans
+    """plan_check of each entry."""
+    return [plan_check(catalog, entry, hopping, survey) for entry in entries]
 
 
 def run_completeness(catalog: Catalog, entries: list[CompositionEntry], hopping: HoppingSettings,

@@ -49,7 +49,7 @@ class NeighbourhoodBlock:
 
 @dataclass
 class NeighbourhoodResult:
-    """What one block reached."""
+    """What one block reached (merge_neighbourhood: what all of them did)."""
 
     trials: int = 0
     reached: set = field(default_factory=set)     # (index, variant) of the catalogued minima reached
@@ -109,24 +109,13 @@ def neighbourhood_blocks(entry, classifier: Classifier, perturbations: int, step
                                step_size, pull, seed, b, n_blocks) for b in range(n_blocks)]
 
 
-@dataclass
-class NeighbourhoodReport:
-    """The blocks' results, merged in block order."""
-
-    trials: int
-    reached: set
-    new_minima: list
-    rounds: int
-    unstable: int
-    fragmented: int
-
-
-def merge_neighbourhood(settings, results: list[NeighbourhoodResult]) -> NeighbourhoodReport:
-    """One report from the blocks' results (in block order): a minimum two blocks reached counts once."""
+def merge_neighbourhood(settings, results: list[NeighbourhoodResult]) -> NeighbourhoodResult:
+    """The blocks' results merged in block order (rounds: the longest closure's): a minimum two
+    blocks reached counts once."""
     found = MinimaIndex.of((), settings)
     for r in results:
         for c in r.new_minima:
             found.add(c)
-    return NeighbourhoodReport(sum(r.trials for r in results), set().union(*(r.reached for r in results)),
+    return NeighbourhoodResult(sum(r.trials for r in results), set().union(*(r.reached for r in results)),
                                found.items, max((r.rounds for r in results), default=0),
                                sum(r.unstable for r in results), sum(r.fragmented for r in results))
