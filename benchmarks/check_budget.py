@@ -2,6 +2,7 @@
 
     python benchmarks/check_budget.py [--n 8] [--efforts 8,12,16,25,50] [--seeds 1,2,3]
                                       [--step-sizes 0.35] [--chains 4] [--perturbations 0]
+                                      [--perturbation-pulls 0,0.02]
                                       [--quench-efforts E,...] [--newton-from 1e-6,1e-2]
                                       [--against CATALOG]
                                       [--potential 12,6] [--mixing jkr] [--workers 2]
@@ -10,7 +11,8 @@ The build of `clusters build --complete` up to size N - 1 (growth, then the chec
 size), then the growth of size N, timed.  On copies of that grown catalogue, the check of
 size N runs at each effort (trials of each search per catalogued minimum), basin-hopping
 step size and chains (the defaults unless --step-sizes, --chains list others), neighbourhood
-survey's displacements per minimum (--perturbations; 0: no survey), random-quench effort (the same as
+survey's displacements per minimum (--perturbations; 0: no survey) and the pull of their
+descent (--perturbation-pulls), random-quench effort (the same as
 the effort unless --quench-efforts lists others: then the effort is basin hopping's alone), where the
 trials' L-BFGS hands over to Newton (--newton-from; SurveySettings.newton_from) and seed (seed
 by seed, every budget in turn, so that a drift of the machine's speed hits the budgets alike):
@@ -82,13 +84,14 @@ class Budget:
     step_size: float
     chains: int
     perturbations: int
+    perturbation_pull: float
     newton_from: float
     seed: int
 
     def row(self) -> list:
         q = self.effort if self.quench_effort is None else self.quench_effort
         return [f"{self.effort:g}", f"{q:g}", f"{self.step_size:g}", self.chains, self.perturbations,
-                f"{self.newton_from:g}", self.seed]
+                f"{self.perturbation_pull:g}", f"{self.newton_from:g}", self.seed]
 
 
 def check_once(grown, n: int, budget: Budget, workers: int) -> dict:
@@ -98,7 +101,9 @@ def check_once(grown, n: int, budget: Budget, workers: int) -> dict:
     start = time.perf_counter()
     checks = run_completeness(catalog, catalog.at(n), hopping, workers,
                               survey=SplitBudget(effort=budget.effort, quench_effort=budget.quench_effort,
-                                                 perturbations=budget.perturbations, newton_from=budget.newton_from))
+                                                 perturbations=budget.perturbations,
+                                                 perturbation_pull=budget.perturbation_pull,
+                                                 newton_from=budget.newton_from))
     seconds = time.perf_counter() - start
     return {"seconds": seconds,
             "added": [c for check in checks for c in check.new_minima],
@@ -127,6 +132,8 @@ def main():
     ap.add_argument("--chains", default=f"{HoppingSettings.chains}", help="basin-hopping chains per composition")
     ap.add_argument("--perturbations", default=f"{SurveySettings.perturbations}",
                     help="the neighbourhood survey's displacements per catalogued minimum (0: none)")
+    ap.add_argument("--perturbation-pulls", default=f"{SurveySettings.perturbation_pull:g}",
+                    help="the survey's centroid pull (the basin hopping's: 0.02)")
     ap.add_argument("--quench-efforts", default=None,
                     help="random quenches per catalogued minimum (default: the same as --efforts)")
     ap.add_argument("--newton-from", default=f"{SurveySettings.newton_from:g}",
@@ -139,10 +146,11 @@ def main():
                          "holds, and which of its own additions at size N no run found")
     args = ap.parse_args()
     # seed by seed, every budget in turn: a drift of the machine's speed hits the budgets alike
-    budgets = [Budget(effort, q, step, chains, k, newton_from, seed)
+    budgets = [Budget(effort, q, step, chains, k, k_pull, newton_from, seed)
                for seed in numbers(args.seeds, int) for newton_from in numbers(args.newton_from)
                for step in numbers(args.step_sizes) for chains in numbers(args.chains, int)
-               for k in numbers(args.perturbations, int) for effort in numbers(args.efforts)
+               for k in numbers(args.perturbations, int) for k_pull in numbers(args.perturbation_pulls)
+               for effort in numbers(args.efforts)
                for q in numbers(args.quench_efforts)]
     potential = Potential(*parse_exponents(args.potential), args.mixing)
     grown, growth_s = grown_catalogue(potential, args.n, args.workers)
@@ -155,7 +163,8 @@ def main():
     print(f"# check of N = {args.n}, LJ({args.potential}) {args.mixing}, {args.workers} workers, on the grown catalogue "
           f"({minima} minima; growth of N = {args.n}: {growth_s:.2f} s)")
     print(f"# reference: the {len(reference.items)} minima added by any of the {len(runs)} runs below")
-    head = ["effort", "quench effort", "step size", "chains", "perturbations", "newton from", "seed", "added", "by bh",
+    head = ["effort", "quench effort", "step size", "chains", "perturbations", "survey pull", "newton from", "seed",
+            "added", "by bh",
             "by quench only", "by nbhd only", "share", "neither", "check s", "check/growth"]
     print(" ".join(f"{h:>14}" for h in head))
     for b, r in runs.items():
@@ -165,19 +174,19 @@ def main():
         print(" ".join(f"{v:>14}" for v in row))
     # per budget, over the seeds: how often it found the whole reference, and what it cost
     print(f"\n# per budget over the seeds: runs that found all {len(reference.items)}, minima found (least, mean), check s")
-    print(" ".join(f"{h:>14}" for h in head[:6] + ["found all", "least", "mean", "check s"]))
+    print(" ".join(f"{h:>14}" for h in head[:7] + ["found all", "least", "mean", "check s"]))
     budgets_of = {}
     for b, r in runs.items():
         budgets_of.setdefault(dataclasses.replace(b, seed=0), []).append(r)
     for b, rs in budgets_of.items():
         found = [len(r["positions"]) for r in rs]
         secs = [r["seconds"] for r in rs]
-        row = b.row()[:6] + [f"{sum(f == len(reference.items) for f in found)}/{len(rs)}", min(found),
+        row = b.row()[:7] + [f"{sum(f == len(reference.items) for f in found)}/{len(rs)}", min(found),
                              f"{sum(found) / len(found):.1f}", f"{min(secs):.2f}-{max(secs):.2f}"]
         print(" ".join(f"{v:>14}" for v in row))
     # the reference minima the runs found least often: the hard ones, where a budget falls short
     print("\n# each reference minimum that some run missed: how many runs found it, and the runs that missed it "
-          "(effort/quench effort/step size/chains/perturbations/newton from/seed)")
+          "(effort/quench effort/step size/chains/perturbations/survey pull/newton from/seed)")
     print(" ".join(f"{h:>14}" for h in ["composition", "energy", "found by"]) + "  missed by")
     for k, c in enumerate(reference.items):
         found_by = sum(k in r["positions"] for r in runs.values())

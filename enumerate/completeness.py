@@ -167,7 +167,8 @@ def plan_check(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettin
                survey: SurveySettings) -> CheckPlan:
     """The check of one entry with the budget `survey` gives it: hopping.steps replaced by
     survey.steps_for, survey.quenches_for random quenches at survey.packing with hopping's pull,
-    the neighbourhood survey's survey.perturbations displacements of each minimum; all with seed
+    the neighbourhood survey's survey.perturbations displacements of each minimum (descending with
+    survey.perturbation_pull); all with seed
     hopping.seed and one classifier whose quenches hand over from L-BFGS to Newton at
     survey.newton_from."""
     minima = len(entry.all_minima())
@@ -178,7 +179,7 @@ def plan_check(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettin
     chains = chain_tasks(entry, classifier, hopping)
     blocks = survey_tasks(entry, classifier, quenches, hopping.seed, quench) if quenches else []
     neighbourhood = neighbourhood_blocks(entry, classifier, survey.perturbations, survey.perturbation_step,
-                                         hopping.pull, hopping.seed)
+                                         survey.perturbation_pull, hopping.seed)
     return CheckPlan(entry, hopping, survey, quenches, quench, chains, blocks, neighbourhood)
 
 
@@ -259,7 +260,7 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
         record.update({
             "nbhd_perturbations": plan.survey.perturbations,
             "nbhd_step_size": plan.survey.perturbation_step,
-            "nbhd_pull": hopping.pull,
+            "nbhd_pull": plan.survey.perturbation_pull,
             "nbhd_seed": hopping.seed,
             "nbhd_trials": nbhd.trials,
             "nbhd_rounds": nbhd.rounds,

@@ -2,10 +2,10 @@
 
 Each of a composition's catalogued minima (clusters and variants, in catalogue order) is
 copied `perturbations` times; in each copy every bubble is displaced by a Gaussian of std
-`step_size` (sigma_LL); each copy is minimised (first with the centroid pull, then without,
-as a basin-hopping step is) and classified.  Every MS minimum not catalogued that this
-reaches is displaced the same way in turn, and so on until a round reaches nothing new:
-a closure over the displacement neighbourhoods of the minima.
+`step_size` (sigma_LL); each copy is minimised (with the centroid pull `pull` first when it
+is not 0, as a basin-hopping step is; the check's default is none) and classified.  Every MS
+minimum not catalogued that this reaches is displaced the same way in turn, and so on until
+a round reaches nothing new: a closure over the displacement neighbourhoods of the minima.
 
 Why a third search: a basin-hopping chain visits the minima about as often as their
 Boltzmann weight at its temperature says, so a high or isolated minimum may never be a start
@@ -13,6 +13,10 @@ Boltzmann weight at its temperature says, so a high or isolated minimum may neve
 reached by chance.  This survey starts from every catalogued minimum equally often, and its
 displacements are smaller than a chain's, so it reaches the small basins next to the
 catalogued minima, which is where the growth's misses sit (benchmarks/check_budget.py).
+Why no pull: at 0.2 sigma_LL a copy does not fall apart without one (3-7 of about 300,000
+copies ended unstable, none fragmented, at N = 8), and the pull's compressed first descent
+steers copies away from some open minima: on (12,6) JKR and cubic mixing at N = 8 a survey
+without it reached a 5S3L minimum that no pulled search had (docs/performance.md, 2026-12-17).
 
 Blocks: the minima in groups of BLOCK_MINIMA, block b drawing from
 SeedSequence(seed).spawn(n_blocks)[b]; each block runs the closure over what it finds itself,

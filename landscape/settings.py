@@ -152,7 +152,9 @@ class SurveySettings(_Settings):
     search's budget instead (quenches = 0: no second search).  The neighbourhood survey
     (landscape.neighbourhood) displaces every catalogued minimum `perturbations` times by
     Gaussians of std `perturbation_step` (sigma_LL), and every new minimum in turn
-    (perturbations = 0: no third search).  Every trial of the three searches minimises with
+    (perturbations = 0: no third search); its copies descend with centroid pull
+    `perturbation_pull` (default none: the pull draws a copy towards compact minima, and the
+    survey exists to reach the small basins beside each minimum, open ones included).  Every trial of the three searches minimises with
     the catalogue's minimiser except that L-BFGS hands over to Newton at max|grad| <
     `newton_from` (the catalogue's: 1e-6): the check only has to find minima, each is
     polished to the catalogue's gradient tolerance and MS-tested as before, and Newton from
@@ -164,6 +166,7 @@ class SurveySettings(_Settings):
     packing: float = 0.3
     perturbations: int = 60
     perturbation_step: float = 0.2
+    perturbation_pull: float = 0.0   # eps_LL / sigma_LL^2
     newton_from: float = 1e-2
 
     MIN_TRIALS = 500
@@ -177,6 +180,7 @@ class SurveySettings(_Settings):
         _number("completeness", "packing", self.packing, 0.0, 0.89, low_open=True)
         _number("completeness", "perturbations", self.perturbations, 0, 10**4, integer=True)
         _number("completeness", "perturbation_step", self.perturbation_step, 0.0, 2.0, low_open=True)
+        _number("completeness", "perturbation_pull", self.perturbation_pull, 0.0, 10.0)
         _number("completeness", "newton_from", self.newton_from, 1e-8, 0.1)
 
     def steps_for(self, minima: int, chains: int) -> int:

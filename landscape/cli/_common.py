@@ -109,6 +109,9 @@ def add_hopping_options(p):
     p.add_argument("--perturbation-step", type=float, default=s.perturbation_step,
                    help=f"std of the survey's Gaussian displacement of each bubble, sigma_LL "
                         f"(default {s.perturbation_step})")
+    p.add_argument("--perturbation-pull", type=float, default=s.perturbation_pull,
+                   help=f"centroid pull of the survey's copies before their tight minimisation, "
+                        f"eps_LL/sigma_LL^2 (default {s.perturbation_pull:g}: none; --pull is the other searches')")
     p.add_argument("--newton-from", type=float, default=s.newton_from,
                    help=f"max|grad| at which the check's trials hand over from L-BFGS to Newton polish "
                         f"(default {s.newton_from:g}; the catalogue's minimiser: {MinimiserSettings.newton_from:g}; "
@@ -135,7 +138,7 @@ def hopping_settings(args) -> HoppingSettings:
 def survey_settings(args) -> SurveySettings:
     return SurveySettings(effort=args.effort, steps=args.steps, quenches=args.quenches, packing=args.packing,
                           perturbations=args.perturbations, perturbation_step=args.perturbation_step,
-                          newton_from=args.newton_from)
+                          perturbation_pull=args.perturbation_pull, newton_from=args.newton_from)
 
 
 COMPLETE_HEADERS = ["N", "composition", "minima", "bh_reached", "q_reached", "neither", "bh_new", "q_new", "nb_new",

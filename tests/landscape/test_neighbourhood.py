@@ -71,6 +71,18 @@ def test_a_removed_cluster_is_found_by_the_survey_alone(catalog_12_6):
     # the closure displaced what it found: a second round, and more trials than the first
     assert r["nbhd_rounds"] >= 2 and r["nbhd_trials"] > 30 * before
     assert r["nbhd_perturbations"] == 30 and r["nbhd_step_size"] == SurveySettings.perturbation_step
+    assert r["nbhd_pull"] == SurveySettings.perturbation_pull
+
+
+def test_the_survey_descends_with_its_own_pull_not_the_chains(catalog_12_6):
+    from enumerate.completeness import plan_check
+    from landscape.cli import build_parser
+    from landscape.cli._common import survey_settings
+    entry = catalog_12_6.entries[(3, 3)]
+    args = build_parser(["complete"]).parse_args(["complete", "x.h5", "--pull", "0.05", "--perturbation-pull", "0.01"])
+    plan = plan_check(catalog_12_6, entry, HoppingSettings(pull=args.pull), survey_settings(args))
+    assert {b.pull for b in plan.neighbourhood} == {0.01}
+    assert {t.hopping.pull for t in plan.chains} == {0.05} and plan.quench.pull == 0.05
 
 
 def test_the_check_with_the_survey_does_not_depend_on_the_workers(catalog_12_6):

@@ -48,6 +48,8 @@ def test_messages_name_the_range_and_option():
         SurveySettings(perturbations=2.5)
     with pytest.raises(InputError, match="--perturbation-step"):
         SurveySettings(perturbation_step=0)
+    with pytest.raises(InputError, match="--perturbation-pull"):
+        SurveySettings(perturbation_pull=float("nan"))
 
 
 @pytest.mark.parametrize("seed", [-1, 2**63, 2**70, 1.5, "3", True])
@@ -64,7 +66,8 @@ def test_cli_defaults_are_the_dataclass_defaults():
         (h.chains, h.step_size, h.temperature, h.swap_probability, h.pull, h.seed)
     # the budget: from --effort unless --steps / --quenches fix it
     assert (args.effort, args.steps, args.quenches, args.packing) == (s.effort, s.steps, s.quenches, s.packing)
-    assert (args.perturbations, args.perturbation_step) == (s.perturbations, s.perturbation_step)
+    assert (args.perturbations, args.perturbation_step, args.perturbation_pull) == \
+        (s.perturbations, s.perturbation_step, s.perturbation_pull)
     assert args.newton_from == s.newton_from
 
 
