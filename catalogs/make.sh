@@ -2,7 +2,7 @@
 # Rebuild every shipped catalogue exactly as shipped: growth, the basin-hopping
 # completeness check, the sizes past seven, the 3S3L samples of (12,6) and (30,50) JKR, and
 # the transition states.
-# Run from the repository root:  bash catalogs/make.sh   (about 45 minutes on 2 cores)
+# Run from the repository root:  bash catalogs/make.sh   (about 50 minutes on 2 cores)
 set -euo pipefail
 for spec in "12,6 jkr" "15,8 jkr" "20,10 jkr" "30,50 jkr" "12,6 cubic" "12,6 uniform"; do
     set -- $spec
@@ -38,6 +38,15 @@ clusters complete catalogs/lj12-6_jkr.h5 --n 9 --seed 3 --effort 100 --perturbat
 for name in lj12-6_jkr lj12-6_uniform lj20-10_jkr lj30-50_jkr; do
     clusters complete "catalogs/$name.h5" --n 8 --seed 3 --effort 25 --perturbations 60 --newton-from 1e-2 --quiet
 done
+# the default check after the survey lost its pull (2026-12-17, later): seeds 4 and 5 on every N = 8
+# and on (12,6) JKR N = 9, seed 6 on cubic and uniform N = 8; ten variants added, all by the survey
+for seed in 4 5; do
+    for name in lj12-6_jkr lj12-6_cubic lj12-6_uniform lj15-8_jkr lj20-10_jkr lj30-50_jkr; do
+        clusters complete "catalogs/$name.h5" --n 8 --seed $seed --quiet
+    done
+    clusters complete catalogs/lj12-6_jkr.h5 --n 9 --seed $seed --quiet
+done
+for name in lj12-6_uniform lj12-6_cubic; do clusters complete "catalogs/$name.h5" --n 8 --seed 6 --quiet; done
 for name in lj12-6_jkr lj30-50_jkr; do
     f=catalogs/$name.h5
     echo "=== samples of $f"

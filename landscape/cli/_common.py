@@ -165,10 +165,19 @@ def completeness_rows(entries, records) -> list[list]:
 
 
 def counts_table(catalog) -> str:
+    """Clusters per composition by contact class, the extra same-label variants, and how many of
+    the minima (clusters and variants) growth did not find: first found by basin hopping, only by
+    the random quenches, only by the neighbourhood survey, by a transition-state search (`clusters
+    connect`), or added by `clusters identify --add`."""
     rows = []
     for n in catalog.levels():
         for e in catalog.at(n):
             c = e.class_counts()
+            found_by = [m.found_by for m in e.all_minima()]
             rows.append([n, e.name, len(e.clusters), c["isostatic"], c["hyperstatic"], c["hypostatic"],
-                         len(e.variants)])
-    return format_table(["N", "composition", "total", "isostatic", "hyperstatic", "hypostatic", "variants"], rows)
+                         len(e.variants)] + [found_by.count(k) for k in FOUND_BY])
+    return format_table(["N", "composition", "total", "isostatic", "hyperstatic", "hypostatic", "variants",
+                         "by_bh", "by_q", "by_nb", "by_ts", "identified"], rows)
+
+
+FOUND_BY = ("basin_hopping", "quench", "neighbourhood", "transition_search", "identify")   # counts_table's last four columns

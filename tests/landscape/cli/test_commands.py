@@ -26,7 +26,7 @@ def counts_rows(text):
     rows = {}
     for line in text.splitlines():
         parts = line.split()
-        if len(parts) == 7 and parts[0].isdigit():
+        if len(parts) == 12 and parts[0].isdigit():
             rows[parts[1]] = [int(v) for v in parts[2:]]
     return rows
 
@@ -40,6 +40,20 @@ def test_counts_show_paper_numbers(capsys):
     assert rows["3S3L"][:4] == [24, 22, 2, 0]
     code, out, _ = run(capsys, "counts", SHIPPED_30_50)
     assert counts_rows(out)["3S3L"][0] == 28
+
+
+def test_counts_say_which_search_found_what_growth_missed(capsys):
+    from landscape.catalog import read_catalog
+    from landscape.cli._common import FOUND_BY
+    _, out, _ = run(capsys, "counts", SHIPPED_12_6)
+    rows = counts_rows(out)
+    entries = read_catalog(SHIPPED_12_6).at(8)
+    for e in entries:
+        found_by = [m.found_by for m in e.all_minima()]
+        assert rows[e.name][5:] == [found_by.count(k) for k in FOUND_BY]
+        # every minimum is growth's or one of the searches'
+        assert rows[e.name][0] + rows[e.name][4] == found_by.count("growth") + sum(rows[e.name][5:])
+    assert sum(rows[e.name][5] for e in entries) > 0      # N = 8 holds minima growth missed
 
 
 def test_counts_show_the_stored_checks(capsys, tmp_path):
