@@ -36,7 +36,7 @@ def peak_mb() -> float:
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--nmax", type=int, default=9)
-    ap.add_argument("--ten", action="store_true", help="go on to N = 10 (hours on two cores)")
+    ap.add_argument("--ten", action="store_true", help="go on to N = 10 (about 5 minutes and 450 MiB on two cores)")
     ap.add_argument("--workers", type=int, default=os.cpu_count())
     ap.add_argument("--potential", default="12,6")
     ap.add_argument("--mixing", default="jkr")
