@@ -22,23 +22,19 @@ step and pull (docs/performance.md, 2026-12-17).
 from __future__ import annotations
 
 import argparse
-import os
-import sys
 import time
 from dataclasses import dataclass
 
 import numpy as np
+from check_budget import grown_catalogue    # benchmarks/, the script's own folder
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_budget import grown_catalogue  # noqa: E402
-
-from landscape.classify import KNOWN, NEW, Classifier  # noqa: E402
-from landscape.composition import species_array  # noqa: E402
-from landscape.minima_index import MinimaIndex  # noqa: E402
-from landscape.neighbourhood import displaced_copies  # noqa: E402
-from landscape.parallel import Pool  # noqa: E402
-from landscape.potential import Potential, parse_exponents  # noqa: E402
-from landscape.settings import SurveySettings  # noqa: E402
+from landscape.classify import KNOWN, NEW, Classifier
+from landscape.composition import species_array
+from landscape.minima_index import MinimaIndex
+from landscape.neighbourhood import displaced_copies
+from landscape.parallel import Pool
+from landscape.potential import Potential, parse_exponents
+from landscape.settings import SurveySettings
 
 
 @dataclass(frozen=True)

@@ -15,8 +15,9 @@ displacements are smaller than a chain's, so it reaches the small basins next to
 catalogued minima, which is where the growth's misses sit (benchmarks/check_budget.py).
 Why no pull: at 0.2 sigma_LL a copy does not fall apart without one (3-7 of about 300,000
 copies ended unstable, none fragmented, at N = 8), and the pull's compressed first descent
-steers copies away from some open minima: on (12,6) JKR and cubic mixing at N = 8 a survey
-without it reached a 5S3L minimum that no pulled search had (docs/performance.md, 2026-12-17).
+steers copies past some minima: on (12,6) JKR and cubic mixing at N = 8 the survey without
+it reached a 5S3L variant (a second geometry of a catalogued contact graph) that no pulled
+search had (benchmarks/survey_outcomes.py, docs/performance.md, 2026-12-17).
 
 Blocks: the minima in groups of BLOCK_MINIMA, block b drawing from
 SeedSequence(seed).spawn(n_blocks)[b]; each block runs the closure over what it finds itself,

@@ -164,6 +164,10 @@ def completeness_rows(entries, records) -> list[list]:
     return rows
 
 
+# what found a minimum growth did not (Cluster.found_by): counts_table's last five columns
+FOUND_BY = ("basin_hopping", "quench", "neighbourhood", "transition_search", "identify")
+
+
 def counts_table(catalog) -> str:
     """Clusters per composition by contact class, the extra same-label variants, and how many of
     the minima (clusters and variants) growth did not find: first found by basin hopping, only by
@@ -179,5 +183,3 @@ def counts_table(catalog) -> str:
     return format_table(["N", "composition", "total", "isostatic", "hyperstatic", "hypostatic", "variants",
                          "by_bh", "by_q", "by_nb", "by_ts", "identified"], rows)
 
-
-FOUND_BY = ("basin_hopping", "quench", "neighbourhood", "transition_search", "identify")   # counts_table's last four columns
