@@ -16,7 +16,9 @@ done
 # size checked (basin hopping and random quenches, 50 trials of each per catalogued minimum)
 # before the next grows from it; the shipped files were made before the neighbourhood survey
 # existed, hence --perturbations 0, and before the check's trials handed over to Newton at
-# 1e-2, hence --newton-from 1e-6 on every line that checks
+# 1e-2, hence --newton-from 1e-6 on every line that checks; the survey's copies descended with the chains'
+# pull until 2026-12-17 (the session after the evening's), hence --perturbation-pull 0.02 on the
+# survey lines before the unpulled checks below
 for spec in "12,6 jkr" "15,8 jkr" "20,10 jkr" "30,50 jkr" "12,6 cubic" "12,6 uniform"; do
     set -- $spec
     clusters build --potential "$1" --mixing "$2" --nmax 8 --effort 50 --perturbations 0 --newton-from 1e-6 \
@@ -24,19 +26,21 @@ for spec in "12,6 jkr" "15,8 jkr" "20,10 jkr" "30,50 jkr" "12,6 cubic" "12,6 uni
 done
 clusters build --potential 12,6 --mixing jkr --nmax 9 --effort 50 --perturbations 0 --newton-from 1e-6 --seed 1 --quiet
 # the neighbourhood survey's additions to cubic N = 8 and (12,6) JKR N = 9 (2026-12-17)
-clusters complete catalogs/lj12-6_cubic.h5 --n 8 --seed 1 --perturbations 60 --newton-from 1e-6 --quiet
-clusters complete catalogs/lj12-6_jkr.h5 --n 9 --seed 2 --perturbations 60 --newton-from 1e-6 --quiet
+clusters complete catalogs/lj12-6_cubic.h5 --n 8 --seed 1 --perturbations 60 --perturbation-pull 0.02 --newton-from 1e-6 --quiet
+clusters complete catalogs/lj12-6_jkr.h5 --n 9 --seed 2 --perturbations 60 --perturbation-pull 0.02 --newton-from 1e-6 --quiet
 # a 4S5L variant of N = 9 that the default check of a fresh `clusters build --nmax 9` (seed 0,
 # 2026-12-17 evening) found and no check of the shipped file reached: added from its coordinates
+# (the unpulled survey of later checks reaches it: the seed-4 and seed-6 default checks of 4S5L
+# re-find it in a copy of the shipped file without it, 2026-12-17)
 clusters identify catalogs/lj12-6_jkr.h5 catalogs/additions/lj12-6_jkr_4S5L_-13.704412.csv --add
 # the default check of 2026-12-17 evening on (15,8) JKR N = 8: one 4S4L cluster only the random quenches reached
-clusters complete catalogs/lj15-8_jkr.h5 --n 8 --seed 3 --effort 25 --perturbations 60 --newton-from 1e-2 --quiet
+clusters complete catalogs/lj15-8_jkr.h5 --n 8 --seed 3 --effort 25 --perturbations 60 --perturbation-pull 0.02 --newton-from 1e-2 --quiet
 # the evidence for (12,6) JKR N = 9: a check at four times the default effort (2026-12-17; added nothing)
-clusters complete catalogs/lj12-6_jkr.h5 --n 9 --seed 3 --effort 100 --perturbations 60 --newton-from 1e-2 --quiet
+clusters complete catalogs/lj12-6_jkr.h5 --n 9 --seed 3 --effort 100 --perturbations 60 --perturbation-pull 0.02 --newton-from 1e-2 --quiet
 # the same default check as (15,8)'s on the other N = 8 files (2026-12-17; it added nothing), so that
 # every shipped N = 8 holds a check with all three searches
 for name in lj12-6_jkr lj12-6_uniform lj20-10_jkr lj30-50_jkr; do
-    clusters complete "catalogs/$name.h5" --n 8 --seed 3 --effort 25 --perturbations 60 --newton-from 1e-2 --quiet
+    clusters complete "catalogs/$name.h5" --n 8 --seed 3 --effort 25 --perturbations 60 --perturbation-pull 0.02 --newton-from 1e-2 --quiet
 done
 # the default check after the survey lost its pull (2026-12-17, later): seeds 4 and 5 on every N = 8
 # and on (12,6) JKR N = 9, seed 6 on cubic and uniform N = 8; ten variants added, all by the survey
