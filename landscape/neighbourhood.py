@@ -17,7 +17,9 @@ Why no pull: at 0.2 sigma_LL a copy does not fall apart without one (3-7 of abou
 copies ended unstable, none fragmented, at N = 8), and the pull's compressed first descent
 steers copies past some minima: on (12,6) JKR and cubic mixing at N = 8 the survey without
 it reached a 5S3L variant (a second geometry of a catalogued contact graph) that no pulled
-search had (benchmarks/survey_outcomes.py, docs/performance.md, 2026-12-17).
+search had (benchmarks/survey_outcomes.py, docs/performance.md, 2026-12-17).  Such variants
+have a pair just outside its r_c where the catalogued one has it inside; the pull draws the
+pair in, and the unshifted cutoff's attraction then holds it there.
 
 Blocks: the minima in groups of BLOCK_MINIMA, block b drawing from
 SeedSequence(seed).spawn(n_blocks)[b]; each block runs the closure over what it finds itself,

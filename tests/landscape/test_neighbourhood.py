@@ -103,3 +103,36 @@ def test_the_check_with_the_survey_does_not_depend_on_the_workers(catalog_12_6):
     assert one == two
     assert sum(r["added_by_neighbourhood_only"] + r["added_by_basin_hopping"] + r["added_by_quench_only"]
                for r in one[0]) > 0
+
+
+def test_the_pull_draws_a_pair_at_the_cutoff_inside():
+    """Why the survey has no pull.  The variants only the unpulled survey found in the shipped
+    (12,6) JKR N = 8 each have a pair just outside its r_c where a sibling of the same contact
+    graph has it inside.  Quenched as it stands, such a variant stays put without the pull and
+    ends in the sibling with it."""
+    import os
+    from landscape.catalog import read_catalog
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    catalog = read_catalog(os.path.join(root, "catalogs", "lj12-6_jkr.h5"))
+    r_cut = catalog.potential.r_cut
+
+    def pairs_inside(x, species):
+        d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=-1)
+        return int(np.triu(d < r_cut[species[:, None], species[None, :]], 1).sum())
+
+    surveyed = [(e, m) for e in catalog.at(8) for m in e.all_minima() if m.found_by == "neighbourhood"]
+    assert surveyed
+    for entry, variant in surveyed:
+        classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings)
+        species = np.asarray(variant.species, dtype=np.int64)
+        ends = {}
+        for pull in (0.0, 0.02):
+            xs, us, gs = classifier.quench(variant.positions.ravel()[None, :].copy(), species, pull)
+            (outcome,) = classifier.classify_block(xs, us, gs, species)
+            assert outcome.kind == KNOWN
+            ends[pull] = entry.all_minima()[[(m.index, m.variant) for m in entry.all_minima()]
+                                            .index((outcome.index, outcome.variant))]
+        assert ends[0.0] is variant
+        sibling = ends[0.02]
+        assert sibling is not variant and sibling.certificate == variant.certificate
+        assert pairs_inside(sibling.positions, sibling.species) == pairs_inside(variant.positions, species) + 1
