@@ -51,6 +51,8 @@ for seed in 4 5; do
     clusters complete catalogs/lj12-6_jkr.h5 --n 9 --seed $seed --quiet
 done
 for name in lj12-6_uniform lj12-6_cubic; do clusters complete "catalogs/$name.h5" --n 8 --seed 6 --quiet; done
+# the first check to store the survey's own saturation curve, drawn in the README (2026-12-17, later)
+clusters complete catalogs/lj12-6_jkr.h5 --n 8 --seed 7 --quiet
 for name in lj12-6_jkr lj30-50_jkr; do
     f=catalogs/$name.h5
     echo "=== samples of $f"

@@ -257,6 +257,7 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
             "catalogued_reached_by_neither": minima_before - len(reached_bh | reached_q),
         })
     if nbhd is not None:
+        copies_nb, curve_nb = saturation_curve(list(nbhd.first_copy.values()), plan.survey.perturbations)
         record.update({
             "nbhd_perturbations": plan.survey.perturbations,
             "nbhd_step_size": plan.survey.perturbation_step,
@@ -269,6 +270,8 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
             "nbhd_unstable_trials": nbhd.unstable,
             "nbhd_fragmented_trials": nbhd.fragmented,
             "added_by_neighbourhood_only": len(neighbourhood_only),
+            "saturation_nbhd_copies": copies_nb,
+            "saturation_nbhd_minima": curve_nb,
         })
     entry.record_completeness(record)
     return CompositionCheck((entry.n_s, entry.n_l), record, list(new))

@@ -64,6 +64,9 @@ class NeighbourhoodResult:
     rounds: int = 0                               # rounds of the closure (1: nothing new)
     unstable: int = 0
     fragmented: int = 0
+    # the survey's saturation: (index, variant) or ("new", k) -> the first copy number (1-based,
+    # of the `perturbations` copies of each catalogued minimum) whose quench reached it, first round only
+    first_copy: dict = field(default_factory=dict)
 
 
 def displaced_copies(minima: np.ndarray, perturbations: int, step_size: float, rng) -> np.ndarray:
@@ -92,17 +95,23 @@ def survey_block(task: NeighbourhoodBlock) -> NeighbourhoodResult:
         result.trials += copies.shape[0]
         result.rounds += 1
         new = []
-        for outcome in classifier.classify_block(xs, us, gs, species):
+        for row, outcome in enumerate(classifier.classify_block(xs, us, gs, species)):
+            key = None
             if outcome.kind == KNOWN:
-                result.reached.add((outcome.index, outcome.variant))
+                key = (outcome.index, outcome.variant)
+                result.reached.add(key)
             elif outcome.kind == NEW:
-                if found.add(outcome.cluster)[1]:
+                k, fresh = found.add(outcome.cluster)
+                key = ("new", k)
+                if fresh:
                     outcome.cluster.found_by = "neighbourhood"
                     new.append(outcome.cluster.positions.ravel())
             elif outcome.kind == FRAGMENTED:
                 result.fragmented += 1
             else:
                 result.unstable += 1
+            if key is not None and result.rounds == 1:     # copies are np.repeat'ed: row // k is the start
+                result.first_copy.setdefault(key, row % task.perturbations + 1)
         frontier = np.array(new).reshape(len(new), species.shape[0] * 2)
     result.new_minima = found.items
     return result
@@ -123,11 +132,14 @@ def neighbourhood_blocks(entry, classifier: Classifier, perturbations: int, step
 
 def merge_neighbourhood(settings, results: list[NeighbourhoodResult]) -> NeighbourhoodResult:
     """The blocks' results merged in block order (rounds: the longest closure's): a minimum two
-    blocks reached counts once."""
+    blocks reached counts once, first reached at the lower of their first copy numbers."""
     found = MinimaIndex.of((), settings)
+    first_copy = {}
     for r in results:
-        for c in r.new_minima:
-            found.add(c)
+        merged = [found.add(c)[0] for c in r.new_minima]     # a block's k-th new minimum in the merged list
+        for key, copy in r.first_copy.items():
+            key = ("new", merged[key[1]]) if key[0] == "new" else key
+            first_copy[key] = min(copy, first_copy.get(key, copy))
     return NeighbourhoodResult(sum(r.trials for r in results), set().union(*(r.reached for r in results)),
                                found.items, max((r.rounds for r in results), default=0),
-                               sum(r.unstable for r in results), sum(r.fragmented for r in results))
+                               sum(r.unstable for r in results), sum(r.fragmented for r in results), first_copy)

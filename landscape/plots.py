@@ -100,8 +100,10 @@ def class_counts(catalogs: list, out: str):
 def saturation(catalog: Catalog, checks: list, out: str):
     """checks: (entry, completeness record) pairs.  Per composition: distinct minima reached
     against trials for each search of the record (basin hopping: steps x chains; quenches:
-    runs), the neighbourhood survey as one point (its trials, the distinct minima it reached),
-    with the minima catalogued before and after the check as horizontal lines."""
+    runs), the neighbourhood survey's first round (the first k copies of every catalogued minimum:
+    k x minima trials) as a curve where the record has it and its whole closure as one point
+    (its trials, the distinct minima it reached), with the minima catalogued before and after the
+    check as horizontal lines."""
     columns = min(3, len(checks))
     rows = -(-len(checks) // columns)
     fig = Figure(figsize=(4.2 * columns, 3.2 * rows))
@@ -113,9 +115,14 @@ def saturation(catalog: Catalog, checks: list, out: str):
             ax.plot(r["saturation_quench_trials"], r["saturation_quench_minima"], "-", color="tab:orange",
                     label=f"random quenches (packing {r['quench_packing']:g})")
         if "nbhd_trials" in r:
-            # the survey starts from every minimum at once: one point, not a curve
+            label = f"neighbourhood survey ({r['nbhd_perturbations']} copies)"
+            if r.get("saturation_nbhd_copies"):
+                # its first round: the first k copies of every catalogued minimum, k x minima trials
+                ax.plot(np.asarray(r["saturation_nbhd_copies"]) * r["minima_before"], r["saturation_nbhd_minima"],
+                        "-", color="tab:green", label=label)
+                label = "survey with its closure"
             ax.plot([r["nbhd_trials"]], [r["nbhd_visited_catalogued_minima"] + r["nbhd_new_minima"]], "o",
-                    color="tab:green", label=f"neighbourhood survey ({r['nbhd_perturbations']} copies)")
+                    color="tab:green", label=label)
         ax.axhline(r["minima_before"], color="0.5", ls=":", lw=1, label="catalogued before")
         ax.axhline(r["minima_after"], color="k", ls="--", lw=1, label="after the check")
         ax.set_title(f"N={e.n} {e.name}", fontsize=9)

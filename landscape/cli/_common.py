@@ -142,14 +142,15 @@ def survey_settings(args) -> SurveySettings:
 
 
 COMPLETE_HEADERS = ["N", "composition", "minima", "bh_reached", "q_reached", "neither", "bh_new", "q_new", "nb_new",
-                    "bh_last_new", "q_last_new", "bh_tail", "q_tail"]
+                    "bh_last_new", "q_last_new", "bh_tail", "q_tail", "nb_tail"]
 
 
 def completeness_rows(entries, records) -> list[list]:
     """One row per check record: minima before it, catalogued minima basin hopping and the
     quenches reached and neither did, minima each search added (nb: the neighbourhood survey,
     '-' where it did not run), the trial of each search's last first-reach (bh: step per chain),
-    and the distinct minima each first reached in the last fifth of its trials (tail)."""
+    and the distinct minima each first reached in the last fifth of its trials (tail; the survey's:
+    in the last fifth of its copies of each catalogued minimum, '-' for checks before 2026-12-17)."""
     from enumerate.completeness import tail_of_curve
     rows = []
     for e, r in zip(entries, records):
@@ -160,7 +161,9 @@ def completeness_rows(entries, records) -> list[list]:
                      r.get("added_by_neighbourhood_only", "-"),
                      f"{r['last_new_step']}/{r['bh_steps']}", f"{r['quench_last_new_run']}/{r['quench_runs']}" if q else "-",
                      tail_of_curve(r["saturation_bh_trials"], r["saturation_bh_minima"]),
-                     tail_of_curve(r["saturation_quench_trials"], r["saturation_quench_minima"]) if q else "-"])
+                     tail_of_curve(r["saturation_quench_trials"], r["saturation_quench_minima"]) if q else "-",
+                     tail_of_curve(r["saturation_nbhd_copies"], r["saturation_nbhd_minima"])
+                     if r.get("saturation_nbhd_copies") else "-"])
     return rows
 
 

@@ -72,6 +72,12 @@ def test_a_removed_cluster_is_found_by_the_survey_alone(catalog_12_6):
     assert r["nbhd_rounds"] >= 2 and r["nbhd_trials"] > 30 * before
     assert r["nbhd_perturbations"] == 30 and r["nbhd_step_size"] == SurveySettings.perturbation_step
     assert r["nbhd_pull"] == SurveySettings.perturbation_pull
+    # the survey's saturation curve: its first round, copy by copy; every catalogued minimum it
+    # reached and every new one it found in that round counted once, at its first copy
+    copies, reached = r["saturation_nbhd_copies"], r["saturation_nbhd_minima"]
+    assert copies[-1] == 30 and all(np.diff(copies) > 0) and all(np.diff(reached) >= 0)
+    assert r["nbhd_visited_catalogued_minima"] <= reached[-1] <= r["nbhd_visited_catalogued_minima"] + len(found)
+    assert reached[0] >= 1
 
 
 def test_the_survey_descends_with_its_own_pull_not_the_chains(catalog_12_6):
@@ -136,3 +142,14 @@ def test_the_pull_draws_a_pair_at_the_cutoff_inside():
         sibling = ends[0.02]
         assert sibling is not variant and sibling.certificate == variant.certificate
         assert pairs_inside(sibling.positions, sibling.species) == pairs_inside(variant.positions, species) + 1
+
+
+def test_merged_blocks_keep_each_minimums_earliest_copy(catalog_12_6):
+    from landscape.neighbourhood import NeighbourhoodResult
+    a, b = catalog_12_6.entries[(3, 3)].clusters[:2]
+    one = NeighbourhoodResult(10, {(0, 0)}, [a], 1, first_copy={(0, 0): 3, ("new", 0): 5})
+    two = NeighbourhoodResult(10, {(0, 0), (1, 0)}, [b, a], 1,
+                              first_copy={(0, 0): 1, (1, 0): 4, ("new", 0): 3, ("new", 1): 2})
+    merged = merge_neighbourhood(catalog_12_6.settings, [one, two])
+    assert merged.new_minima == [a, b]
+    assert merged.first_copy == {(0, 0): 1, (1, 0): 4, ("new", 0): 2, ("new", 1): 3}

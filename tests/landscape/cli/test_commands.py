@@ -57,14 +57,14 @@ def test_counts_say_which_search_found_what_growth_missed(capsys):
 
 
 def test_counts_show_the_stored_checks(capsys, tmp_path):
-    from enumerate.completeness import latest_curves
+    from enumerate.completeness import latest_curves, tail_of_curve
     from landscape.catalog import read_catalog
     code, out, _ = run(capsys, "counts", SHIPPED_12_6, "--checks")
     assert code == 0
     rows = {}
     for line in out.split("# the latest completeness check")[1].splitlines():
         parts = line.split()
-        if len(parts) == 13 and parts[0].isdigit():
+        if len(parts) == 14 and parts[0].isdigit():
             rows[parts[1]] = parts
     catalog = read_catalog(SHIPPED_12_6)
     checked = {e.name: latest_curves(e) for e in catalog.entries.values() if latest_curves(e)}
@@ -73,6 +73,9 @@ def test_counts_show_the_stored_checks(capsys, tmp_path):
         assert int(rows[name][2]) == record["minima_before"]
         assert rows[name][8] == str(record.get("added_by_neighbourhood_only", "-"))
         assert rows[name][9] == f"{record['last_new_step']}/{record['bh_steps']}"
+        survey_curve = record.get("saturation_nbhd_copies")
+        assert rows[name][13] == (str(tail_of_curve(survey_curve, record["saturation_nbhd_minima"]))
+                                  if survey_curve else "-")
     # a catalogue without checks says so
     small = tmp_path / "small.h5"
     run(capsys, "build", "--nmax", "3", "--out", str(small), "--workers", "1", "--quiet")
