@@ -1,7 +1,7 @@
 """What the completeness check's budget buys: the minima it adds to a grown catalogue, against effort.
 
     python benchmarks/check_budget.py [--n 8] [--efforts 8,12,16,25,50] [--seeds 1,2,3]
-                                      [--step-sizes 0.35] [--chains 4] [--perturbations 0]
+                                      [--step-sizes 0.35] [--chains 4] [--pulls 0.02,0] [--perturbations 0]
                                       [--perturbation-pulls 0,0.02]
                                       [--quench-efforts E,...] [--newton-from 1e-6,1e-2]
                                       [--against CATALOG]
@@ -10,7 +10,8 @@
 The build of `clusters build --complete` up to size N - 1 (growth, then the check of each
 size), then the growth of size N, timed.  On copies of that grown catalogue, the check of
 size N runs at each effort (trials of each search per catalogued minimum), basin-hopping
-step size and chains (the defaults unless --step-sizes, --chains list others), neighbourhood
+step size, chains and pull (the defaults unless --step-sizes, --chains, --pulls list others; the
+pull is the random quenches' too), neighbourhood
 survey's displacements per minimum (--perturbations; 0: no survey) and the pull of their
 descent (--perturbation-pulls), random-quench effort (the same as
 the effort unless --quench-efforts lists others: then the effort is basin hopping's alone), where the
@@ -83,6 +84,7 @@ class Budget:
     quench_effort: float | None
     step_size: float
     chains: int
+    pull: float
     perturbations: int
     perturbation_pull: float
     newton_from: float
@@ -90,14 +92,14 @@ class Budget:
 
     def row(self) -> list:
         q = self.effort if self.quench_effort is None else self.quench_effort
-        return [f"{self.effort:g}", f"{q:g}", f"{self.step_size:g}", self.chains, self.perturbations,
+        return [f"{self.effort:g}", f"{q:g}", f"{self.step_size:g}", self.chains, f"{self.pull:g}", self.perturbations,
                 f"{self.perturbation_pull:g}", f"{self.newton_from:g}", self.seed]
 
 
 def check_once(grown, n: int, budget: Budget, workers: int) -> dict:
     """One check of size n on a copy of `grown`: what it added and what it cost."""
     catalog = copy.deepcopy(grown)
-    hopping = HoppingSettings(step_size=budget.step_size, chains=budget.chains, seed=budget.seed)
+    hopping = HoppingSettings(step_size=budget.step_size, chains=budget.chains, pull=budget.pull, seed=budget.seed)
     start = time.perf_counter()
     checks = run_completeness(catalog, catalog.at(n), hopping, workers,
                               survey=SplitBudget(effort=budget.effort, quench_effort=budget.quench_effort,
@@ -130,6 +132,8 @@ def main():
     ap.add_argument("--seeds", default="1,2,3")
     ap.add_argument("--step-sizes", default=f"{HoppingSettings.step_size:g}")
     ap.add_argument("--chains", default=f"{HoppingSettings.chains}", help="basin-hopping chains per composition")
+    ap.add_argument("--pulls", default=f"{HoppingSettings.pull:g}",
+                    help="the chains' and the random quenches' centroid pull")
     ap.add_argument("--perturbations", default=f"{SurveySettings.perturbations}",
                     help="the neighbourhood survey's displacements per catalogued minimum (0: none)")
     ap.add_argument("--perturbation-pulls", default=f"{SurveySettings.perturbation_pull:g}",
@@ -146,9 +150,10 @@ def main():
                          "holds, and which of its own additions at size N no run found")
     args = ap.parse_args()
     # seed by seed, every budget in turn: a drift of the machine's speed hits the budgets alike
-    budgets = [Budget(effort, q, step, chains, k, k_pull, newton_from, seed)
+    budgets = [Budget(effort, q, step, chains, pull, k, k_pull, newton_from, seed)
                for seed in numbers(args.seeds, int) for newton_from in numbers(args.newton_from)
                for step in numbers(args.step_sizes) for chains in numbers(args.chains, int)
+               for pull in numbers(args.pulls)
                for k in numbers(args.perturbations, int) for k_pull in numbers(args.perturbation_pulls)
                for effort in numbers(args.efforts)
                for q in numbers(args.quench_efforts)]
@@ -163,7 +168,8 @@ def main():
     print(f"# check of N = {args.n}, LJ({args.potential}) {args.mixing}, {args.workers} workers, on the grown catalogue "
           f"({minima} minima; growth of N = {args.n}: {growth_s:.2f} s)")
     print(f"# reference: the {len(reference.items)} minima added by any of the {len(runs)} runs below")
-    head = ["effort", "quench effort", "step size", "chains", "perturbations", "survey pull", "newton from", "seed",
+    head = ["effort", "quench effort", "step size", "chains", "pull", "perturbations", "survey pull", "newton from",
+            "seed",
             "added", "by bh",
             "by quench only", "by nbhd only", "share", "neither", "check s", "check/growth"]
     print(" ".join(f"{h:>14}" for h in head))
@@ -174,19 +180,19 @@ def main():
         print(" ".join(f"{v:>14}" for v in row))
     # per budget, over the seeds: how often it found the whole reference, and what it cost
     print(f"\n# per budget over the seeds: runs that found all {len(reference.items)}, minima found (least, mean), check s")
-    print(" ".join(f"{h:>14}" for h in head[:7] + ["found all", "least", "mean", "check s"]))
+    print(" ".join(f"{h:>14}" for h in head[:8] + ["found all", "least", "mean", "check s"]))
     budgets_of = {}
     for b, r in runs.items():
         budgets_of.setdefault(dataclasses.replace(b, seed=0), []).append(r)
     for b, rs in budgets_of.items():
         found = [len(r["positions"]) for r in rs]
         secs = [r["seconds"] for r in rs]
-        row = b.row()[:7] + [f"{sum(f == len(reference.items) for f in found)}/{len(rs)}", min(found),
+        row = b.row()[:8] + [f"{sum(f == len(reference.items) for f in found)}/{len(rs)}", min(found),
                              f"{sum(found) / len(found):.1f}", f"{min(secs):.2f}-{max(secs):.2f}"]
         print(" ".join(f"{v:>14}" for v in row))
     # the reference minima the runs found least often: the hard ones, where a budget falls short
     print("\n# each reference minimum that some run missed: how many runs found it, and the runs that missed it "
-          "(effort/quench effort/step size/chains/perturbations/survey pull/newton from/seed)")
+          "(effort/quench effort/step size/chains/pull/perturbations/survey pull/newton from/seed)")
     print(" ".join(f"{h:>14}" for h in ["composition", "energy", "found by"]) + "  missed by")
     for k, c in enumerate(reference.items):
         found_by = sum(k in r["positions"] for r in runs.values())
