@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from check_budget import grown_catalogue    # benchmarks/, the script's own folder
 
-from landscape.classify import KNOWN, NEW, Classifier
+from landscape.classify import Classifier, minimum_key
 from landscape.composition import species_array
 from landscape.minima_index import MinimaIndex
 from landscape.neighbourhood import displaced_copies
@@ -61,15 +61,15 @@ def composition_outcomes(task: OutcomeTask):
     def names(outcomes):
         out, fresh = [], []
         for o in outcomes:
-            if o.kind == KNOWN:
-                out.append(("k", o.index, o.variant))
-            elif o.kind == NEW:
-                j, is_new = found.add(o.cluster)
-                out.append(("n", j))
-                if is_new:
-                    fresh.append((("n", j), o.cluster.positions.ravel()))
-            else:
+            key, is_new = minimum_key(o, found)
+            if key is None:
                 out.append((o.kind,))
+            elif key[0] == "new":
+                out.append(("n", key[1]))
+            else:
+                out.append(("k",) + key)
+            if is_new:
+                fresh.append((out[-1], o.cluster.positions.ravel()))
         return out, fresh
 
     starts = np.array([c.positions.ravel() for c in entry.all_minima()])

@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from landscape.basin import ChainTask, chain_tasks, merge_chains, run_chain
-from landscape.classify import KNOWN, NEW, Classifier
+from landscape.classify import FRAGMENTED, Classifier, minimum_key
 from landscape.cluster import Catalog, CompositionEntry, add_minima
 from landscape.composition import species_array
 from landscape.errors import InputError
@@ -122,12 +122,10 @@ def merge_survey(runs: int, settings, block_outcomes: list) -> QuenchSurvey:
     for outcomes in block_outcomes:
         for o in outcomes:
             run += 1
-            if o.kind == KNOWN:
-                first_seen.setdefault((o.index, o.variant), run)
-            elif o.kind == NEW:
-                k, _ = found.add(o.cluster)
-                first_seen.setdefault(("new", k), run)
-            elif o.kind == "fragmented":
+            key, _ = minimum_key(o, found)
+            if key is not None:
+                first_seen.setdefault(key, run)
+            elif o.kind == FRAGMENTED:
                 fragmented += 1
             else:
                 unstable += 1

@@ -93,6 +93,18 @@ class Outcome:
     cluster: Cluster | None = None  # the canonical cluster when new
 
 
+def minimum_key(outcome: Outcome, found: MinimaIndex) -> tuple[tuple | None, bool]:
+    """The key a search's saturation curve counts an outcome under: (index, variant) for a
+    catalogued minimum, ("new", k) for the k-th minimum of `found` (added to it when not there
+    yet), None for a run that ended fragmented or unstable; and whether it was new to `found`."""
+    if outcome.kind == KNOWN:
+        return (outcome.index, outcome.variant), False
+    if outcome.kind == NEW:
+        k, fresh = found.add(outcome.cluster)
+        return ("new", k), fresh
+    return None, False
+
+
 # The certificate of every graph key met in this process.  A sample meets the same few hundred
 # labelled graphs over and over, and pynauty is the costliest step of a classification.  The
 # certificate is a function of the coloured graph alone (the key and the species counts), so one

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from landscape.classify import FRAGMENTED, KNOWN, NEW, Classifier
+from landscape.classify import FRAGMENTED, KNOWN, NEW, Classifier, minimum_key
 from landscape.composition import species_array
 from landscape.minima_index import MinimaIndex
 
@@ -96,13 +96,10 @@ def survey_block(task: NeighbourhoodBlock) -> NeighbourhoodResult:
         result.rounds += 1
         new = []
         for row, outcome in enumerate(classifier.classify_block(xs, us, gs, species)):
-            key = None
+            key, fresh = minimum_key(outcome, found)
             if outcome.kind == KNOWN:
-                key = (outcome.index, outcome.variant)
                 result.reached.add(key)
             elif outcome.kind == NEW:
-                k, fresh = found.add(outcome.cluster)
-                key = ("new", k)
                 if fresh:
                     outcome.cluster.found_by = "neighbourhood"
                     new.append(outcome.cluster.positions.ravel())

@@ -155,8 +155,9 @@ class SurveySettings(_Settings):
     (perturbations = 0: no third search); its copies descend with centroid pull
     `perturbation_pull` (default none: with the chains' pull the survey never reached some
     minima beside catalogued ones that it reaches without, docs/performance.md).  Every trial
-    of the three searches minimises with the catalogue's minimiser except that L-BFGS hands over to Newton at max|grad| <
-    `newton_from` (the catalogue's: 1e-6): the check only has to find minima, each is
+    of the three searches minimises with the catalogue's minimiser except that L-BFGS hands
+    over to Newton at max|grad| < `newton_from` (the catalogue's: 1e-6): the check only has
+    to find minima, each is
     polished to the catalogue's gradient tolerance and MS-tested as before, and Newton from
     1e-2 reaches the minimum the catalogue's minimiser reaches (docs/performance.md)."""
 

@@ -167,8 +167,9 @@ def completeness_rows(entries, records) -> list[list]:
     return rows
 
 
-# what found a minimum growth did not (Cluster.found_by): counts_table's last five columns
-FOUND_BY = ("basin_hopping", "quench", "neighbourhood", "transition_search", "identify")
+# counts_table's last five columns: (column, the Cluster.found_by it counts) for what growth did not find
+FOUND_BY = (("by_bh", "basin_hopping"), ("by_q", "quench"), ("by_nb", "neighbourhood"),
+            ("by_ts", "transition_search"), ("identified", "identify"))
 
 
 def counts_table(catalog) -> str:
@@ -182,7 +183,7 @@ def counts_table(catalog) -> str:
             c = e.class_counts()
             found_by = [m.found_by for m in e.all_minima()]
             rows.append([n, e.name, len(e.clusters), c["isostatic"], c["hyperstatic"], c["hypostatic"],
-                         len(e.variants)] + [found_by.count(k) for k in FOUND_BY])
-    return format_table(["N", "composition", "total", "isostatic", "hyperstatic", "hypostatic", "variants",
-                         "by_bh", "by_q", "by_nb", "by_ts", "identified"], rows)
+                         len(e.variants)] + [found_by.count(k) for _, k in FOUND_BY])
+    return format_table(["N", "composition", "total", "isostatic", "hyperstatic", "hypostatic", "variants"]
+                        + [column for column, _ in FOUND_BY], rows)
 

@@ -42,7 +42,8 @@ def completeness_report(entries, checks, hopping, survey) -> str:
                     f"{survey.MIN_TRIALS})" if survey.steps is None or survey.quenches is None else "fixed budget")
                  + f", basin hopping in {hopping.chains} chains, quenches at packing {survey.packing}"
                  + (f", neighbourhood survey: {survey.perturbations} displacements (std {survey.perturbation_step:g}, "
-                    f"pull {survey.perturbation_pull:g}) of each minimum" if survey.perturbations else ", no neighbourhood survey")
+                    f"pull {survey.perturbation_pull:g}) of each minimum" if survey.perturbations
+                    else ", no neighbourhood survey")
                  + f"; every trial's L-BFGS hands over to Newton at max|grad| < {survey.newton_from:g}.\n"
                  "minima = catalogued minima (clusters and variants) before the check; *_reached = how many of "
                  "them each search reached; *_new = minima it added (q_new: those basin hopping did not find; "

@@ -50,7 +50,7 @@ def test_counts_say_which_search_found_what_growth_missed(capsys):
     entries = read_catalog(SHIPPED_12_6).at(8)
     for e in entries:
         found_by = [m.found_by for m in e.all_minima()]
-        assert rows[e.name][5:] == [found_by.count(k) for k in FOUND_BY]
+        assert rows[e.name][5:] == [found_by.count(k) for _, k in FOUND_BY]
         # every minimum is growth's or one of the searches'
         assert rows[e.name][0] + rows[e.name][4] == found_by.count("growth") + sum(rows[e.name][5:])
     assert sum(rows[e.name][5] for e in entries) > 0      # N = 8 holds minima growth missed
