@@ -2,7 +2,7 @@
 
     python benchmarks/check_budget.py [--n 8] [--efforts 8,12,16,25,50] [--seeds 1,2,3]
                                       [--step-sizes 0.35] [--chains 4] [--pulls 0.02,0] [--perturbations 0]
-                                      [--perturbation-pulls 0,0.02]
+                                      [--perturbation-pulls 0,0.02] [--mode-amplitudes '0.6,1.2;0']
                                       [--quench-efforts E,...] [--newton-from 1e-6,1e-2]
                                       [--against CATALOG]
                                       [--potential 12,6] [--mixing jkr] [--workers 2]
@@ -13,7 +13,8 @@ size N runs at each effort (trials of each search per catalogued minimum), basin
 step size, chains and pull (the defaults unless --step-sizes, --chains, --pulls list others; the
 pull is the random quenches' too), neighbourhood
 survey's displacements per minimum (--perturbations; 0: no survey) and the pull of their
-descent (--perturbation-pulls), random-quench effort (the same as
+descent (--perturbation-pulls), its normal-mode displacements (--mode-amplitudes: sets
+separated by ';', 0 for none), random-quench effort (the same as
 the effort unless --quench-efforts lists others: then the effort is basin hopping's alone), where the
 trials' L-BFGS hands over to Newton (--newton-from; SurveySettings.newton_from) and seed (seed
 by seed, every budget in turn, so that a drift of the machine's speed hits the budgets alike):
@@ -39,6 +40,7 @@ from dataclasses import dataclass
 
 from enumerate.completeness import run_completeness
 from enumerate.grow import grow
+from landscape.cli._common import amplitudes
 from landscape.composition import composition_name
 from landscape.minima_index import MinimaIndex
 from landscape.potential import Potential, parse_exponents
@@ -87,13 +89,15 @@ class Budget:
     pull: float
     perturbations: int
     perturbation_pull: float
+    mode_amplitudes: tuple
     newton_from: float
     seed: int
 
     def row(self) -> list:
         q = self.effort if self.quench_effort is None else self.quench_effort
+        modes = ":".join(f"{a:g}" for a in self.mode_amplitudes) or "0"
         return [f"{self.effort:g}", f"{q:g}", f"{self.step_size:g}", self.chains, f"{self.pull:g}", self.perturbations,
-                f"{self.perturbation_pull:g}", f"{self.newton_from:g}", self.seed]
+                f"{self.perturbation_pull:g}", modes, f"{self.newton_from:g}", self.seed]
 
 
 def check_once(grown, n: int, budget: Budget, workers: int) -> dict:
@@ -105,6 +109,7 @@ def check_once(grown, n: int, budget: Budget, workers: int) -> dict:
                               survey=SplitBudget(effort=budget.effort, quench_effort=budget.quench_effort,
                                                  perturbations=budget.perturbations,
                                                  perturbation_pull=budget.perturbation_pull,
+                                                 mode_amplitudes=budget.mode_amplitudes,
                                                  newton_from=budget.newton_from))
     seconds = time.perf_counter() - start
     return {"seconds": seconds,
@@ -138,6 +143,8 @@ def main():
                     help="the neighbourhood survey's displacements per catalogued minimum (0: none)")
     ap.add_argument("--perturbation-pulls", default=f"{SurveySettings.perturbation_pull:g}",
                     help="the survey's centroid pull (the basin hopping's: 0.02)")
+    ap.add_argument("--mode-amplitudes", default=",".join(f"{a:g}" for a in SurveySettings.mode_amplitudes) or "0",
+                    help="sets of the survey's normal-mode displacement lengths, separated by ';' (0: none)")
     ap.add_argument("--quench-efforts", default=None,
                     help="random quenches per catalogued minimum (default: the same as --efforts)")
     ap.add_argument("--newton-from", default=f"{SurveySettings.newton_from:g}",
@@ -150,11 +157,12 @@ def main():
                          "holds, and which of its own additions at size N no run found")
     args = ap.parse_args()
     # seed by seed, every budget in turn: a drift of the machine's speed hits the budgets alike
-    budgets = [Budget(effort, q, step, chains, pull, k, k_pull, newton_from, seed)
+    budgets = [Budget(effort, q, step, chains, pull, k, k_pull, modes, newton_from, seed)
                for seed in numbers(args.seeds, int) for newton_from in numbers(args.newton_from)
                for step in numbers(args.step_sizes) for chains in numbers(args.chains, int)
                for pull in numbers(args.pulls)
                for k in numbers(args.perturbations, int) for k_pull in numbers(args.perturbation_pulls)
+               for modes in [amplitudes(t) for t in args.mode_amplitudes.split(";")]
                for effort in numbers(args.efforts)
                for q in numbers(args.quench_efforts)]
     potential = Potential(*parse_exponents(args.potential), args.mixing)
@@ -168,7 +176,8 @@ def main():
     print(f"# check of N = {args.n}, LJ({args.potential}) {args.mixing}, {args.workers} workers, on the grown catalogue "
           f"({minima} minima; growth of N = {args.n}: {growth_s:.2f} s)")
     print(f"# reference: the {len(reference.items)} minima added by any of the {len(runs)} runs below")
-    head = ["effort", "quench effort", "step size", "chains", "pull", "perturbations", "survey pull", "newton from",
+    head = ["effort", "quench effort", "step size", "chains", "pull", "perturbations", "survey pull", "modes",
+            "newton from",
             "seed",
             "added", "by bh",
             "by quench only", "by nbhd only", "share", "neither", "check s", "check/growth"]
@@ -180,19 +189,19 @@ def main():
         print(" ".join(f"{v:>14}" for v in row))
     # per budget, over the seeds: how often it found the whole reference, and what it cost
     print(f"\n# per budget over the seeds: runs that found all {len(reference.items)}, minima found (least, mean), check s")
-    print(" ".join(f"{h:>14}" for h in head[:8] + ["found all", "least", "mean", "check s"]))
+    print(" ".join(f"{h:>14}" for h in head[:9] + ["found all", "least", "mean", "check s"]))
     budgets_of = {}
     for b, r in runs.items():
         budgets_of.setdefault(dataclasses.replace(b, seed=0), []).append(r)
     for b, rs in budgets_of.items():
         found = [len(r["positions"]) for r in rs]
         secs = [r["seconds"] for r in rs]
-        row = b.row()[:8] + [f"{sum(f == len(reference.items) for f in found)}/{len(rs)}", min(found),
+        row = b.row()[:9] + [f"{sum(f == len(reference.items) for f in found)}/{len(rs)}", min(found),
                              f"{sum(found) / len(found):.1f}", f"{min(secs):.2f}-{max(secs):.2f}"]
         print(" ".join(f"{v:>14}" for v in row))
     # the reference minima the runs found least often: the hard ones, where a budget falls short
     print("\n# each reference minimum that some run missed: how many runs found it, and the runs that missed it "
-          "(effort/quench effort/step size/chains/pull/perturbations/survey pull/newton from/seed)")
+          "(effort/quench effort/step size/chains/pull/perturbations/survey pull/modes/newton from/seed)")
     print(" ".join(f"{h:>14}" for h in ["composition", "energy", "found by"]) + "  missed by")
     for k, c in enumerate(reference.items):
         found_by = sum(k in r["positions"] for r in runs.values())

@@ -1,7 +1,8 @@
 """Cost against N: growth and completeness check, size by size, N = 2..9 (10 with --ten).
 
     python benchmarks/scaling.py [--nmax 9] [--ten] [--workers 2] [--potential 12,6] [--mixing jkr]
-                                 [--effort 25] [--perturbations 60] [--chains 4] [--no-check]
+                                 [--effort E] [--perturbations K] [--mode-amplitudes A,A] [--chains 4]
+                                 [--no-check]
 
 The build of `clusters build --complete`, timed per size: the growth of every
 composition of size N from the checked size N - 1, then the completeness
@@ -23,6 +24,7 @@ import time
 
 from enumerate.completeness import run_completeness
 from enumerate.grow import grow
+from landscape.cli._common import amplitudes
 from landscape.potential import Potential, parse_exponents
 from landscape.settings import GrowthSettings, HoppingSettings, SurveySettings
 
@@ -43,13 +45,15 @@ def main():
     ap.add_argument("--effort", type=float, default=SurveySettings.effort)
     ap.add_argument("--perturbations", type=int, default=SurveySettings.perturbations,
                     help="the neighbourhood survey's displaced copies of each minimum (0: no survey)")
+    ap.add_argument("--mode-amplitudes", type=amplitudes, default=SurveySettings.mode_amplitudes,
+                    help="the survey's normal-mode displacements, sigma_LL for the (12,6) well (0: none)")
     ap.add_argument("--chains", type=int, default=HoppingSettings.chains)
     ap.add_argument("--no-check", action="store_true", help="growth only")
     args = ap.parse_args()
     nmax = 10 if args.ten else args.nmax
     potential = Potential(*parse_exponents(args.potential), args.mixing)
     hopping = HoppingSettings(chains=args.chains)
-    survey = SurveySettings(effort=args.effort, perturbations=args.perturbations)
+    survey = SurveySettings(effort=args.effort, perturbations=args.perturbations, mode_amplitudes=args.mode_amplitudes)
     rows = []
     clock = [time.perf_counter()]
 
@@ -72,7 +76,8 @@ def main():
     print(f"# scaling of the build, LJ({args.potential}) {args.mixing}, {args.workers} workers; check: "
           + ("none" if args.no_check else f"basin hopping ({args.chains} chains) and random quenches, {args.effort:g} trials "
                                          f"each per catalogued minimum, neighbourhood survey {args.perturbations} "
-                                         "displacements of each"))
+                                         "displacements of each and normal-mode displacements by "
+                                         + (",".join(f"{a:g}" for a in args.mode_amplitudes) or "none")))
     grow(potential, nmax, None, GrowthSettings(), args.workers, after_level=after_level)
     head = ["N", "comps", "clusters", "minima", "candidates", "minimisations", "growth s", "check s",
             "check/growth", "added", "share", "peak MB"]

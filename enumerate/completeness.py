@@ -166,7 +166,8 @@ def plan_check(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettin
     """The check of one entry with the budget `survey` gives it: hopping.steps replaced by
     survey.steps_for, survey.quenches_for random quenches at survey.packing with hopping's pull,
     the neighbourhood survey's survey.perturbations displacements of each minimum (descending with
-    survey.perturbation_pull); all with seed
+    survey.perturbation_pull) and along each normal mode by survey.mode_amplitudes_for the
+    potential's well; all with seed
     hopping.seed and one classifier whose quenches hand over from L-BFGS to Newton at
     survey.newton_from."""
     minima = len(entry.all_minima())
@@ -177,7 +178,8 @@ def plan_check(catalog: Catalog, entry: CompositionEntry, hopping: HoppingSettin
     chains = chain_tasks(entry, classifier, hopping)
     blocks = survey_tasks(entry, classifier, quenches, hopping.seed, quench) if quenches else []
     neighbourhood = neighbourhood_blocks(entry, classifier, survey.perturbations, survey.perturbation_step,
-                                         survey.perturbation_pull, hopping.seed)
+                                         survey.perturbation_pull, hopping.seed,
+                                         survey.mode_amplitudes_for(catalog.potential.well_width()))
     return CheckPlan(entry, hopping, survey, quenches, quench, chains, blocks, neighbourhood)
 
 
@@ -262,6 +264,8 @@ def finish_check(catalog: Catalog, plan: CheckPlan, results: list) -> Compositio
             "nbhd_pull": plan.survey.perturbation_pull,
             "nbhd_seed": hopping.seed,
             "nbhd_trials": nbhd.trials,
+            "nbhd_mode_amplitudes": list(plan.neighbourhood[0].mode_amplitudes),
+            "nbhd_mode_trials": nbhd.mode_trials,
             "nbhd_rounds": nbhd.rounds,
             "nbhd_visited_catalogued_minima": len(nbhd.reached),
             "nbhd_new_minima": len(nbhd.new_minima),

@@ -220,13 +220,21 @@ class Classifier:
         """Outcome of a minimised configuration x, shape (2N,), with energy u and max|grad| gmax."""
         return self.classify_block(x[None, :], np.array([u]), np.array([gmax]), species)[0]
 
-    def classify_block(self, xs: np.ndarray, us: np.ndarray, gs: np.ndarray, species: np.ndarray) -> list:
+    def classify_block(self, xs: np.ndarray, us: np.ndarray, gs: np.ndarray, species: np.ndarray,
+                       seen: MinimaIndex | None = None) -> list:
         """Outcomes of minimised configurations xs (M, 2N), energies us (M,), max|grad| gs (M,).
 
         Contacts, connectivity, fingerprints and graph keys come from one numba call for the
         block (landscape.graph_keys), and the catalogued minima are looked up in another
         (landscape.known_minima); pynauty runs only for a graph key not met before, and the
-        MS test only for a minimum that is not catalogued.  Gives the outcome of classify_full."""
+        MS test only for a minimum that is not catalogued.  Gives the outcome of classify_full.
+
+        seen: MS minima outside the catalogue that the caller has met already (its own index of
+        new ones).  A configuration that is one of them by the same-minimum rule is NEW with
+        that cluster, without the MS test and canonical labelling again: the survey's copies of
+        a new minimum fall back into it most of the time, and each full look-up costs ten
+        quenches.  (Only the unstable count can differ from classify_full: a borderline minimum
+        judged MS once is not judged again.)"""
         from landscape.graph_keys import block_keys
         species = np.asarray(species, dtype=np.int64)
         connected, keys, orders, fps = block_keys(np.ascontiguousarray(xs, dtype=np.float64), species,
@@ -249,6 +257,11 @@ class Classifier:
                 position = self.index.find_fingerprint(label, u, fps[k]) if self.index.has_label(label) else -1
                 if position >= 0:
                     known.learn(keys[k], position)
+                elif seen is not None and seen.has_label(label):
+                    met = seen.find_fingerprint(label, u, fps[k])
+                    if met >= 0:
+                        out.append(Outcome(NEW, energy=u, cluster=seen.items[met]))
+                        continue
                 out.append(self._look_up(xs[k], u, float(gs[k]), species, position))
         return out
 

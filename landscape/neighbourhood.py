@@ -21,6 +21,17 @@ search had (benchmarks/survey_outcomes.py, docs/performance.md, 2026-12-17).  Su
 have a pair just outside its r_c where the catalogued one has it inside; the pull draws the
 pair in, and the unshifted cutoff's attraction then holds it there.
 
+Normal-mode displacements: each minimum is also displaced along each of its 2N - 3 normal
+modes (the unit eigenvectors of its Hessian, the three rigid-body modes left out), both ways,
+by each of `mode_amplitudes` (the length of the whole 2N-dimensional displacement, sigma_LL),
+and these starts descend the same way.  Why: a Gaussian copy spreads its displacement over
+every mode, most of it along stiff ones that fall straight back (73 % of copies end where they
+started, docs/performance.md), while a move along one mode is a collective rearrangement;
+per start it reaches the small basins beside a minimum several times as often (on cubic
+N = 8 the growth's misses were reached 1-25 times from their catalogued neighbours by 130
+mode starts each, where 240 Gaussian copies reached several of them once or twice).  These
+starts depend on the minimum alone, never on the seed.
+
 Blocks: the minima in groups of BLOCK_MINIMA, block b drawing from
 SeedSequence(seed).spawn(n_blocks)[b]; each block runs the closure over what it finds itself,
 so the result depends on the seed and the catalogue, never on the number of workers.  A new
@@ -34,6 +45,7 @@ import numpy as np
 
 from landscape.classify import FRAGMENTED, KNOWN, NEW, Classifier, minimum_key
 from landscape.composition import species_array
+from landscape.hessian import hessian
 from landscape.minima_index import MinimaIndex
 
 BLOCK_MINIMA = 40
@@ -52,13 +64,14 @@ class NeighbourhoodBlock:
     seed: int
     block: int
     n_blocks: int
+    mode_amplitudes: tuple = ()  # lengths of the normal-mode displacements, sigma_LL (empty: none)
 
 
 @dataclass
 class NeighbourhoodResult:
     """What one block reached (merge_neighbourhood: what all of them did)."""
 
-    trials: int = 0
+    trials: int = 0                               # every quench, mode displacements included
     reached: set = field(default_factory=set)     # (index, variant) of the catalogued minima reached
     new_minima: list = field(default_factory=list)  # MS minima not catalogued, in order of discovery
     rounds: int = 0                               # rounds of the closure (1: nothing new)
@@ -67,6 +80,7 @@ class NeighbourhoodResult:
     # the survey's saturation: (index, variant) or ("new", k) -> the first copy number (1-based,
     # of the `perturbations` copies of each catalogued minimum) whose quench reached it, first round only
     first_copy: dict = field(default_factory=dict)
+    mode_trials: int = 0                          # of the trials, the normal-mode displacements
 
 
 def displaced_copies(minima: np.ndarray, perturbations: int, step_size: float, rng) -> np.ndarray:
@@ -75,6 +89,30 @@ def displaced_copies(minima: np.ndarray, perturbations: int, step_size: float, r
     copies = np.repeat(np.asarray(minima, dtype=np.float64), perturbations, axis=0)
     copies += rng.normal(0.0, step_size, copies.shape)
     return copies
+
+
+def mode_displacements(minima: np.ndarray, species: np.ndarray, tables: tuple, amplitudes) -> np.ndarray:
+    """Each row of minima (M, 2N) displaced along each of its 2N - 3 normal modes (unit
+    eigenvectors of its Hessian, ascending eigenvalue, the three of smallest |eigenvalue|, the
+    rigid-body modes of a minimum, left out), by +a and -a for each amplitude a:
+    (M * (2N - 3) * 2 * len(amplitudes), 2N), minimum by minimum, mode by mode, amplitude by
+    amplitude, + before - (each mode's sign: its largest component positive).  Where
+    eigenvalues are degenerate (a symmetric minimum), which basis of their plane LAPACK returns
+    is its own choice.  tables: Potential.tables()."""
+    minima = np.asarray(minima, dtype=np.float64)
+    M, D = minima.shape
+    signed = np.array([s * a for a in amplitudes for s in (1.0, -1.0)])
+    if M == 0 or signed.size == 0:
+        return np.empty((0, D))
+    out = np.empty((M, D - 3, signed.size, D))
+    for i in range(M):
+        w, V = np.linalg.eigh(hessian(minima[i], species, *tables))
+        modes = V[:, np.sort(np.argsort(np.abs(w))[3:])].T
+        # LAPACK's sign of each eigenvector is arbitrary: fix it (largest component positive) so
+        # that the starts come in the same order everywhere
+        modes *= np.sign(modes[np.arange(D - 3), np.argmax(np.abs(modes), axis=1)])[:, None]
+        out[i] = minima[i][None, None, :] + signed[None, :, None] * modes[:, None, :]
+    return out.reshape(-1, D)
 
 
 def block_rng(task: NeighbourhoodBlock) -> np.random.Generator:
@@ -89,13 +127,17 @@ def survey_block(task: NeighbourhoodBlock) -> NeighbourhoodResult:
     found = MinimaIndex.of((), classifier.settings)
     result = NeighbourhoodResult()
     frontier = np.asarray(task.starts, dtype=np.float64)
+    tables = classifier.potential.tables()
     while frontier.shape[0]:
-        copies = displaced_copies(frontier, task.perturbations, task.step_size, rng)
+        gaussian = displaced_copies(frontier, task.perturbations, task.step_size, rng)
+        modes = mode_displacements(frontier, species, tables, task.mode_amplitudes)
+        copies = np.concatenate([gaussian, modes])
         xs, us, gs = classifier.quench(copies, species, task.pull)
         result.trials += copies.shape[0]
+        result.mode_trials += modes.shape[0]
         result.rounds += 1
         new = []
-        for row, outcome in enumerate(classifier.classify_block(xs, us, gs, species)):
+        for row, outcome in enumerate(classifier.classify_block(xs, us, gs, species, seen=found)):
             key, fresh = minimum_key(outcome, found)
             if outcome.kind == KNOWN:
                 result.reached.add(key)
@@ -107,7 +149,8 @@ def survey_block(task: NeighbourhoodBlock) -> NeighbourhoodResult:
                 result.fragmented += 1
             else:
                 result.unstable += 1
-            if key is not None and result.rounds == 1:     # copies are np.repeat'ed: row // k is the start
+            if key is not None and result.rounds == 1 and row < gaussian.shape[0]:
+                # the Gaussian copies are np.repeat'ed: row // k is the start
                 result.first_copy.setdefault(key, row % task.perturbations + 1)
         frontier = np.array(new).reshape(len(new), species.shape[0] * 2)
     result.new_minima = found.items
@@ -115,16 +158,17 @@ def survey_block(task: NeighbourhoodBlock) -> NeighbourhoodResult:
 
 
 def neighbourhood_blocks(entry, classifier: Classifier, perturbations: int, step_size: float, pull: float,
-                         seed: int) -> list[NeighbourhoodBlock]:
-    """The blocks of the survey of one composition's catalogued minima (none when perturbations = 0)."""
+                         seed: int, mode_amplitudes: tuple = ()) -> list[NeighbourhoodBlock]:
+    """The blocks of the survey of one composition's catalogued minima (none when there are
+    neither Gaussian copies nor mode displacements)."""
     minima = entry.all_minima()
-    if perturbations == 0 or not minima:
+    if (perturbations == 0 and not mode_amplitudes) or not minima:
         return []
     starts = np.array([c.positions.ravel() for c in minima])
     species = species_array(entry.n_s, entry.n_l)
     n_blocks = -(-len(minima) // BLOCK_MINIMA)
     return [NeighbourhoodBlock(classifier, species, starts[b * BLOCK_MINIMA:(b + 1) * BLOCK_MINIMA], perturbations,
-                               step_size, pull, seed, b, n_blocks) for b in range(n_blocks)]
+                               step_size, pull, seed, b, n_blocks, tuple(mode_amplitudes)) for b in range(n_blocks)]
 
 
 def merge_neighbourhood(settings, results: list[NeighbourhoodResult]) -> NeighbourhoodResult:
@@ -139,4 +183,5 @@ def merge_neighbourhood(settings, results: list[NeighbourhoodResult]) -> Neighbo
             first_copy[key] = min(copy, first_copy.get(key, copy))
     return NeighbourhoodResult(sum(r.trials for r in results), set().union(*(r.reached for r in results)),
                                found.items, max((r.rounds for r in results), default=0),
-                               sum(r.unstable for r in results), sum(r.fragmented for r in results), first_copy)
+                               sum(r.unstable for r in results), sum(r.fragmented for r in results), first_copy,
+                               sum(r.mode_trials for r in results))

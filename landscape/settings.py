@@ -159,21 +159,38 @@ class SurveySettings(_Settings):
     over to Newton at max|grad| < `newton_from` (the catalogue's: 1e-6): the check only has
     to find minima, each is
     polished to the catalogue's gradient tolerance and MS-tested as before, and Newton from
-    1e-2 reaches the minimum the catalogue's minimiser reaches (docs/performance.md)."""
+    1e-2 reaches the minimum the catalogue's minimiser reaches (docs/performance.md).
 
-    effort: float = 25.0
+    The survey also displaces each minimum along each of its 2N - 3 normal modes (the
+    eigenvectors of its Hessian off the rigid-body modes), both ways, by each of
+    `mode_amplitudes` (the length of the whole displacement, sigma_LL, for the (12,6) well;
+    mode_amplitudes_for scales them to the potential's well as ConnectSettings.for_well does;
+    empty: no mode displacements).  These starts are the same for every seed."""
+
+    effort: float = 6.0
     steps: int | None = None
     quenches: int | None = None
     packing: float = 0.3
-    perturbations: int = 60
+    perturbations: int = 30
     perturbation_step: float = 0.2
     perturbation_pull: float = 0.0   # eps_LL / sigma_LL^2
     newton_from: float = 1e-2
+    mode_amplitudes: tuple = (0.9,)       # sigma_LL, for the (12,6) well
 
     MIN_TRIALS = 500
+    REFERENCE_WELL = well_width(12, 6)
 
     def __post_init__(self):
         _number("completeness", "effort", self.effort, 0.0, 1e6, low_open=True)
+        amplitudes = self.mode_amplitudes
+        if isinstance(amplitudes, (int, float)):
+            amplitudes = (amplitudes,)
+        object.__setattr__(self, "mode_amplitudes", tuple(amplitudes))
+        if len(self.mode_amplitudes) > 16:
+            raise InputError(f"completeness mode_amplitudes (--mode-amplitudes) takes at most 16 amplitudes, "
+                             f"got {len(self.mode_amplitudes)}")
+        for a in self.mode_amplitudes:
+            _number("completeness", "mode_amplitudes", a, 0.0, 5.0, low_open=True)
         if self.steps is not None:
             _number("completeness", "steps", self.steps, 1, 10**8, integer=True)
         if self.quenches is not None:
@@ -194,6 +211,12 @@ class SurveySettings(_Settings):
         if self.quenches is not None:
             return self.quenches
         return max(self.MIN_TRIALS, math.ceil(self.effort * minima))
+
+    def mode_amplitudes_for(self, width: float) -> tuple:
+        """The mode displacements' lengths for a potential of well width `width` (sigma_LL):
+        mode_amplitudes x width / REFERENCE_WELL, exactly mode_amplitudes for a (12,6) well."""
+        scale = width / self.REFERENCE_WELL
+        return self.mode_amplitudes if scale == 1.0 else tuple(a * scale for a in self.mode_amplitudes)
 
 
 PACKING_RANGE = (0.0, 0.89)   # above ~0.9 random non-overlapping placement fails

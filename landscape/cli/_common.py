@@ -1,6 +1,7 @@
 """What several commands share: tables, the common options, and their checks."""
 from __future__ import annotations
 
+import argparse
 import contextlib
 import os
 import sys
@@ -112,6 +113,10 @@ def add_hopping_options(p):
     p.add_argument("--perturbation-pull", type=float, default=s.perturbation_pull,
                    help=f"centroid pull of the survey's copies before their tight minimisation, "
                         f"eps_LL/sigma_LL^2 (default {s.perturbation_pull:g}: none; --pull is the other searches')")
+    p.add_argument("--mode-amplitudes", type=amplitudes, default=s.mode_amplitudes, metavar="A,A,...",
+                   help="lengths of the survey's displacements of each minimum along each of its normal modes, "
+                        "both ways, sigma_LL for the (12,6) well, scaled to the potential's well (default "
+                        + ",".join(f"{a:g}" for a in s.mode_amplitudes) + "; 0 = none)")
     p.add_argument("--newton-from", type=float, default=s.newton_from,
                    help=f"max|grad| at which the check's trials hand over from L-BFGS to Newton polish "
                         f"(default {s.newton_from:g}; the catalogue's minimiser: {MinimiserSettings.newton_from:g}; "
@@ -129,6 +134,16 @@ def add_hopping_options(p):
                    help=f"centroid pull before each tight minimisation, eps_LL/sigma_LL^2 (default {d.pull}; 0 = none)")
 
 
+def amplitudes(text: str) -> tuple:
+    """'0.6,1.2' -> (0.6, 1.2); '0' or 'none' -> () (SurveySettings checks each value)."""
+    if text.strip().lower() in ("0", "none", ""):
+        return ()
+    try:
+        return tuple(float(t) for t in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected numbers separated by commas, got {text!r}") from None
+
+
 def hopping_settings(args) -> HoppingSettings:
     """The chains' settings (a check replaces `steps` per composition: SurveySettings.steps_for)."""
     return HoppingSettings(args.steps or HoppingSettings.steps, args.chains, args.step_size, args.temperature,
@@ -138,7 +153,8 @@ def hopping_settings(args) -> HoppingSettings:
 def survey_settings(args) -> SurveySettings:
     return SurveySettings(effort=args.effort, steps=args.steps, quenches=args.quenches, packing=args.packing,
                           perturbations=args.perturbations, perturbation_step=args.perturbation_step,
-                          perturbation_pull=args.perturbation_pull, newton_from=args.newton_from)
+                          perturbation_pull=args.perturbation_pull, newton_from=args.newton_from,
+                          mode_amplitudes=args.mode_amplitudes)
 
 
 COMPLETE_HEADERS = ["N", "composition", "minima", "bh_reached", "q_reached", "neither", "bh_new", "q_new", "nb_new",

@@ -62,7 +62,8 @@ def run(args) -> int:
     if complete and args.complete is None:
         print(f"N = {nmax} >= {AUTO_COMPLETE_FROM}: each size is checked for minima growth missed before the next "
               "grows (--no-complete to skip)", file=sys.stderr)
-    hopping, survey = (hopping_settings(args), survey_settings(args)) if complete else (None, None)
+    # made (and so checked) even when no check runs: a bad check option is refused either way
+    hopping, survey = hopping_settings(args), survey_settings(args)
     settings = GrowthSettings()
     out = args.out or default_path(potential)
     reuse = None

@@ -43,7 +43,9 @@ def completeness_report(entries, checks, hopping, survey) -> str:
                  + f", basin hopping in {hopping.chains} chains, quenches at packing {survey.packing}"
                  + (f", neighbourhood survey: {survey.perturbations} displacements (std {survey.perturbation_step:g}, "
                     f"pull {survey.perturbation_pull:g}) of each minimum" if survey.perturbations
-                    else ", no neighbourhood survey")
+                    else ", no Gaussian copies in the neighbourhood survey")
+                 + (", and each displaced along each normal mode by +/-" + ",".join(f"{a:g}" for a in survey.mode_amplitudes)
+                    + " (sigma_LL, (12,6) well)" if survey.mode_amplitudes else ", no normal-mode displacements")
                  + f"; every trial's L-BFGS hands over to Newton at max|grad| < {survey.newton_from:g}.\n"
                  "minima = catalogued minima (clusters and variants) before the check; *_reached = how many of "
                  "them each search reached; *_new = minima it added (q_new: those basin hopping did not find; "

@@ -6,7 +6,7 @@ import numpy as np
 from enumerate.completeness import run_completeness
 from landscape.classify import KNOWN, Classifier
 from landscape.neighbourhood import (BLOCK_MINIMA, block_rng, displaced_copies, merge_neighbourhood,
-                                     neighbourhood_blocks, survey_block)
+                                     mode_displacements, neighbourhood_blocks, survey_block)
 from landscape.parallel import Pool
 from landscape.settings import HoppingSettings, SurveySettings
 
@@ -153,3 +153,59 @@ def test_merged_blocks_keep_each_minimums_earliest_copy(catalog_12_6):
     merged = merge_neighbourhood(catalog_12_6.settings, [one, two])
     assert merged.new_minima == [a, b]
     assert merged.first_copy == {(0, 0): 1, (1, 0): 4, ("new", 0): 2, ("new", 1): 3}
+
+
+def test_mode_displacements_move_along_each_normal_mode_both_ways(catalog_12_6):
+    from landscape.hessian import hessian
+    entry = catalog_12_6.entries[(3, 3)]
+    species = np.asarray(entry.clusters[0].species, dtype=np.int64)
+    tables = catalog_12_6.potential.tables()
+    minima = np.array([c.positions.ravel() for c in entry.clusters[:3]])
+    amplitudes = (0.3, 0.9)
+    starts = mode_displacements(minima, species, tables, amplitudes)
+    D = minima.shape[1]
+    assert starts.shape == (3 * (D - 3) * 2 * len(amplitudes), D)
+    moves = starts.reshape(3, D - 3, 2 * len(amplitudes), D) - minima[:, None, None, :]
+    # lengths a, +a then -a, amplitude by amplitude
+    lengths = np.linalg.norm(moves, axis=-1)
+    assert np.allclose(lengths, np.array([0.3, 0.3, 0.9, 0.9])[None, None, :])
+    assert np.allclose(moves[:, :, 0], -moves[:, :, 1]) and np.allclose(moves[:, :, 2], 3 * moves[:, :, 0])
+    for i, x in enumerate(minima):
+        units = moves[i, :, 0] / 0.3                      # (2N - 3, 2N)
+        assert np.allclose(units @ units.T, np.eye(D - 3), atol=1e-10)
+        # off the rigid-body modes: no net translation, no rotation about the centroid
+        xy = x.reshape(-1, 2) - x.reshape(-1, 2).mean(axis=0)
+        rotation = np.column_stack([-xy[:, 1], xy[:, 0]]).ravel()
+        for rigid in (np.tile([1.0, 0.0], D // 2), np.tile([0.0, 1.0], D // 2), rotation):
+            assert np.allclose(units @ rigid, 0.0, atol=1e-8)
+        # each is an eigenvector of the Hessian, and its largest component is positive
+        H = hessian(x, species, *tables)
+        curvature = np.einsum("kd,de,ke->k", units, H, units)
+        assert np.allclose(H @ units.T, units.T * curvature, atol=1e-6 * np.abs(H).max())
+        assert np.all(units[np.arange(D - 3), np.argmax(np.abs(units), axis=1)] > 0)
+    assert mode_displacements(minima, species, tables, ()).shape == (0, D)
+
+
+def test_the_mode_survey_finds_a_removed_cluster_the_same_for_every_seed(catalog_12_6):
+    """No Gaussian copies, basin hopping of one step, no quenches: the normal-mode displacements
+    alone; they do not draw, so the seed changes nothing they find."""
+    def check(seed):
+        catalog = copy.deepcopy(catalog_12_6)
+        entry = catalog.entries[(3, 3)]
+        removed = entry.clusters.pop(2)
+        for c in entry.clusters[2:]:
+            c.index -= 1
+        before = len(entry.all_minima())
+        record = run_completeness(catalog, [entry], HoppingSettings(steps=1, chains=1, seed=seed),
+                                  survey=SurveySettings(steps=1, quenches=0, perturbations=0,
+                                                        mode_amplitudes=(0.6, 1.2)))[0].record
+        found = sorted((c.certificate, round(c.energy, 12)) for c in entry.all_minima()
+                       if c.found_by == "neighbourhood")
+        return removed, before, record, found
+
+    removed, before, r, found = check(1)
+    assert removed.certificate in {cert for cert, _ in found}
+    assert r["nbhd_mode_amplitudes"] == [0.6, 1.2] and r["nbhd_trials"] == r["nbhd_mode_trials"]
+    assert r["nbhd_mode_trials"] >= before * (2 * 6 - 3) * 2 * 2
+    assert r["saturation_nbhd_minima"] == [] or r["saturation_nbhd_minima"][-1] == 0
+    assert check(5)[3] == found

@@ -2,6 +2,7 @@
 import dataclasses
 import math
 
+import numpy as np
 import pytest
 
 from landscape.errors import InputError
@@ -50,6 +51,19 @@ def test_messages_name_the_range_and_option():
         SurveySettings(perturbation_step=0)
     with pytest.raises(InputError, match="--perturbation-pull"):
         SurveySettings(perturbation_pull=float("nan"))
+    for bad in ((0.6, float("nan")), (0.0,), (-1.0,), (6.0,), (float("inf"),), tuple([0.5] * 17)):
+        with pytest.raises(InputError, match="--mode-amplitudes"):
+            SurveySettings(mode_amplitudes=bad)
+
+
+def test_mode_amplitudes_follow_the_well():
+    from landscape.potential import well_width
+    s = SurveySettings(mode_amplitudes=[0.6, 1.2])
+    assert s.mode_amplitudes == (0.6, 1.2)
+    assert s.mode_amplitudes_for(well_width(12, 6)) == (0.6, 1.2)
+    scale = well_width(30, 50) / well_width(12, 6)
+    assert np.allclose(s.mode_amplitudes_for(well_width(30, 50)), (0.6 * scale, 1.2 * scale))
+    assert SurveySettings(mode_amplitudes=()).mode_amplitudes_for(well_width(30, 50)) == ()
 
 
 @pytest.mark.parametrize("seed", [-1, 2**63, 2**70, 1.5, "3", True])
@@ -68,7 +82,10 @@ def test_cli_defaults_are_the_dataclass_defaults():
     assert (args.effort, args.steps, args.quenches, args.packing) == (s.effort, s.steps, s.quenches, s.packing)
     assert (args.perturbations, args.perturbation_step, args.perturbation_pull) == \
         (s.perturbations, s.perturbation_step, s.perturbation_pull)
-    assert args.newton_from == s.newton_from
+    assert args.newton_from == s.newton_from and args.mode_amplitudes == s.mode_amplitudes
+    for text, amplitudes in (("0", ()), ("none", ()), ("0.5,1", (0.5, 1.0))):
+        assert build_parser(["complete"]).parse_args(["complete", "x.h5", "--mode-amplitudes", text]) \
+            .mode_amplitudes == amplitudes
 
 
 def test_connect_lengths_follow_the_well():
