@@ -57,7 +57,9 @@ class CompositionCheck:
 
 
 def latest_curves(entry: CompositionEntry) -> dict | None:
-    """The latest completeness record of the entry that has saturation curves, or None."""
+    """The completeness record whose curves the entry shows, or None: its strongest check
+    (`completeness`: the most trials, the latest among equals) when that has saturation curves,
+    else the latest record in its history that has them."""
     with_curves = [r for r in entry.completeness_history + [entry.completeness] if "saturation_bh_trials" in r]
     return with_curves[-1] if with_curves else None
 

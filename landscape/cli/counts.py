@@ -7,7 +7,8 @@ from landscape.cli._common import COMPLETE_HEADERS, completeness_rows, counts_ta
 def add_arguments(p):
     p.add_argument("catalog", help="catalogue file (.h5)")
     p.add_argument("--checks", action="store_true",
-                   help="also the evidence of the latest completeness check stored with each composition "
+                   help="also the evidence of the strongest completeness check stored with each composition (the most "
+                        "trials, the latest among equals) "
                         "(the table 'clusters complete' prints when it runs; checks stored before saturation "
                         "curves existed are named, not tabulated)")
 
@@ -32,7 +33,7 @@ def run(args) -> int:
             print("\n# no completeness check with saturation curves stored; run 'clusters complete' "
                   "(or a build with --complete)")
             return 0
-        print(f"\n# the latest completeness check of each of {len(checked)} compositions "
+        print(f"\n# the strongest completeness check of each of {len(checked)} compositions (most trials) "
               "(columns as 'clusters complete' prints them: minima = catalogued minima before that check; "
               "*_last_new = the trial of each search's last first reach of a minimum, basin hopping's a step "
               "within a chain; *_tail = minima first reached in the last fifth of the trials)")

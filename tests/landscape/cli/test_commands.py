@@ -62,7 +62,7 @@ def test_counts_show_the_stored_checks(capsys, tmp_path):
     code, out, _ = run(capsys, "counts", SHIPPED_12_6, "--checks")
     assert code == 0
     rows = {}
-    for line in out.split("# the latest completeness check")[1].splitlines():
+    for line in out.split("# the strongest completeness check")[1].splitlines():
         parts = line.split()
         if len(parts) == 14 and parts[0].isdigit():
             rows[parts[1]] = parts
