@@ -54,16 +54,22 @@ def test_the_first_round_is_the_copies_of_the_blocks_own_stream(catalog_12_6):
     assert reached(block, np.random.default_rng(block.block))[0] != first
 
 
-def test_a_removed_cluster_is_found_by_the_survey_alone(catalog_12_6):
+def without_cluster(catalog_12_6, k: int = 2):
+    """A copy of the catalogue whose 3S3L lacks its cluster k: (catalogue, 3S3L entry, the cluster)."""
     catalog = copy.deepcopy(catalog_12_6)
     entry = catalog.entries[(3, 3)]
-    removed = entry.clusters.pop(2)
-    for c in entry.clusters[2:]:
+    removed = entry.clusters.pop(k)
+    for c in entry.clusters[k:]:
         c.index -= 1
+    return catalog, entry, removed
+
+
+def test_a_removed_cluster_is_found_by_the_survey_alone(catalog_12_6):
+    catalog, entry, removed = without_cluster(catalog_12_6)
     before = len(entry.all_minima())
-    # basin hopping of one step and no quenches: only the survey can find it
+    # basin hopping of one step, no quenches and no mode displacements: only the Gaussian copies
     check = run_completeness(catalog, [entry], HoppingSettings(steps=1, chains=1, seed=2),
-                             survey=SurveySettings(steps=1, quenches=0, perturbations=30))[0]
+                             survey=SurveySettings(steps=1, quenches=0, perturbations=30, mode_amplitudes=()))[0]
     r = check.record
     found = [c for c in entry.all_minima() if c.found_by == "neighbourhood"]
     assert removed.certificate in {c.certificate for c in found}
@@ -190,11 +196,7 @@ def test_the_mode_survey_finds_a_removed_cluster_the_same_for_every_seed(catalog
     """No Gaussian copies, basin hopping of one step, no quenches: the normal-mode displacements
     alone; they do not draw, so the seed changes nothing they find."""
     def check(seed):
-        catalog = copy.deepcopy(catalog_12_6)
-        entry = catalog.entries[(3, 3)]
-        removed = entry.clusters.pop(2)
-        for c in entry.clusters[2:]:
-            c.index -= 1
+        catalog, entry, removed = without_cluster(catalog_12_6)
         before = len(entry.all_minima())
         record = run_completeness(catalog, [entry], HoppingSettings(steps=1, chains=1, seed=seed),
                                   survey=SurveySettings(steps=1, quenches=0, perturbations=0,
