@@ -41,11 +41,11 @@ def completeness_report(entries, checks, hopping, survey) -> str:
                  + (f"budget: {survey.effort:g} trials of basin hopping and of the quenches per catalogued minimum (at least "
                     f"{survey.MIN_TRIALS})" if survey.steps is None or survey.quenches is None else "fixed budget")
                  + f", basin hopping in {hopping.chains} chains, quenches at packing {survey.packing}"
-                 + (f", neighbourhood survey: {survey.perturbations} displacements (std {survey.perturbation_step:g}, "
-                    f"pull {survey.perturbation_pull:g}) of each minimum" if survey.perturbations
-                    else ", no Gaussian copies in the neighbourhood survey")
-                 + (", and each displaced along each normal mode by +/-" + ",".join(f"{a:g}" for a in survey.mode_amplitudes)
-                    + " (sigma_LL, (12,6) well)" if survey.mode_amplitudes else ", no normal-mode displacements")
+                 + (f", neighbourhood survey: {survey.perturbations} Gaussian displacements (std "
+                    f"{survey.perturbation_step:g}, pull {survey.perturbation_pull:g}) of each minimum"
+                    if survey.perturbations else ", neighbourhood survey: no Gaussian displacements")
+                 + (" and its normal-mode displacements by +/-" + ",".join(f"{a:g}" for a in survey.mode_amplitudes)
+                    + " sigma_LL (for the (12,6) well)" if survey.mode_amplitudes else " and no normal-mode displacements")
                  + f"; every trial's L-BFGS hands over to Newton at max|grad| < {survey.newton_from:g}.\n"
                  "minima = catalogued minima (clusters and variants) before the check; *_reached = how many of "
                  "them each search reached; *_new = minima it added (q_new: those basin hopping did not find; "
