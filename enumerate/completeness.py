@@ -56,7 +56,7 @@ class CompositionCheck:
     new_minima: list
 
 
-def latest_curves(entry: CompositionEntry) -> dict | None:
+def shown_curves(entry: CompositionEntry) -> dict | None:
     """The completeness record whose curves the entry shows, or None: its strongest check
     (`completeness`: the most trials, the latest among equals) when that has saturation curves,
     else the latest record in its history that has them."""
@@ -68,10 +68,10 @@ def checked_entries(catalog: Catalog, path: str, n: int | None = None, chosen: l
     """The compositions with saturation curves: of `chosen`, or every one of size n (default: the
     largest checked size).  InputError when there are none."""
     if chosen is None:
-        sizes = sorted({e.n for e in catalog.entries.values() if latest_curves(e)})
+        sizes = sorted({e.n for e in catalog.entries.values() if shown_curves(e)})
         n = n if n is not None else (sizes[-1] if sizes else None)
         chosen = catalog.at(n) if n in catalog.levels() else []
-    entries = [e for e in chosen if latest_curves(e)]
+    entries = [e for e in chosen if shown_curves(e)]
     if not entries:
         raise InputError(f"{path}: no saturation curves for that selection; run 'clusters complete' "
                          "(or a build with --complete) first")

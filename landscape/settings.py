@@ -28,6 +28,17 @@ from landscape.potential import well_width
 
 SEED_MAX = 2**63 - 1       # seeds are stored as HDF5 int64 attributes
 
+# Lengths that follow the well (the connect settings, the survey's mode displacements) are given
+# for the (12,6) well, 0.2445 sigma_LL from V = 0 to the inflection, and scaled by
+# well_scale to the potential's: a step that suits (12,6) breaks a (30,50) contact
+# (0.057 sigma_LL) outright.
+REFERENCE_WELL = well_width(12, 6)
+
+
+def well_scale(width: float) -> float:
+    """width / REFERENCE_WELL: 1.0 exactly for a (12,6) well."""
+    return width / REFERENCE_WELL
+
 
 def _number(owner: str, name: str, value, low: float, high: float, low_open: bool = False,
             integer: bool = False, option: str | None = None):
@@ -178,7 +189,6 @@ class SurveySettings(_Settings):
     mode_amplitudes: tuple = (0.9,)       # sigma_LL, for the (12,6) well
 
     MIN_TRIALS = 500
-    REFERENCE_WELL = well_width(12, 6)
 
     def __post_init__(self):
         _number("completeness", "effort", self.effort, 0.0, 1e6, low_open=True)
@@ -214,8 +224,8 @@ class SurveySettings(_Settings):
 
     def mode_amplitudes_for(self, width: float) -> tuple:
         """The mode displacements' lengths for a potential of well width `width` (sigma_LL):
-        mode_amplitudes x width / REFERENCE_WELL, exactly mode_amplitudes for a (12,6) well."""
-        scale = width / self.REFERENCE_WELL
+        mode_amplitudes x well_scale(width), exactly mode_amplitudes for a (12,6) well."""
+        scale = well_scale(width)
         return self.mode_amplitudes if scale == 1.0 else tuple(a * scale for a in self.mode_amplitudes)
 
 
@@ -306,17 +316,15 @@ class ConnectSettings(_Settings):
     pairs: int = 3                   # double-ended pairs tried per unconnected component
     seed: int = 0
 
-    # The lengths above are for the (12,6) well (0.2445 sigma_LL from V = 0 to the inflection);
-    # for_well scales them, and the iteration budget inversely, to the potential's well, since a
-    # step that suits (12,6) breaks a (30,50) contact (0.057 sigma_LL) outright.
-    REFERENCE_WELL = well_width(12, 6)
+    # The lengths above are for the (12,6) well; for_well scales them (well_scale), and the
+    # iteration budget inversely, to the potential's well.
     LENGTHS = ("perturbation_size", "push", "trust", "trust_max", "descent_step", "check_step",
                "descent_max_step", "walk_step")
 
     def for_well(self, width: float) -> "ConnectSettings":
-        """These settings with every length scaled by width / REFERENCE_WELL (exactly these
+        """These settings with every length scaled by well_scale(width) (exactly these
         settings for a (12,6) well) and max_iterations by its inverse."""
-        scale = width / self.REFERENCE_WELL
+        scale = well_scale(width)
         if scale == 1.0:
             return self
         changes = {k: getattr(self, k) * scale for k in self.LENGTHS}

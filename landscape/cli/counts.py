@@ -21,11 +21,11 @@ def run(args) -> int:
     print(f"# {args.catalog}: LJ({p.m:g},{p.n:g}) {p.mixing} mixing, ratio {p.ratio:g}, cutoff {p.cutoff:g} sigma_ij")
     print(counts_table(catalog))
     if args.checks:
-        from enumerate.completeness import latest_curves   # the kernels' modules only when asked
+        from enumerate.completeness import shown_curves   # the kernels' modules only when asked
         entries = [e for n in catalog.levels() for e in catalog.at(n)]
-        checked = [(e, latest_curves(e)) for e in entries]
+        checked = [(e, shown_curves(e)) for e in entries]
         checked = [(e, r) for e, r in checked if r]
-        older = [e.name for e in entries if e.completeness and not latest_curves(e)]
+        older = [e.name for e in entries if e.completeness and not shown_curves(e)]
         if older:
             print(f"\n# {len(older)} compositions hold only checks from before saturation curves were "
                   f"stored (basin hopping alone), not shown: {' '.join(older)}")

@@ -47,9 +47,9 @@ def run(args) -> int:
         plots.class_counts([catalog] + others, out)
         return _wrote(out)
     if args.kind == "saturation":
-        from enumerate.completeness import checked_entries, latest_curves
+        from enumerate.completeness import checked_entries, shown_curves
         chosen = [one_entry(catalog, args.composition, args.catalog)] if args.composition else None
-        checks = [(e, latest_curves(e)) for e in checked_entries(catalog, args.catalog, args.n, chosen)]
+        checks = [(e, shown_curves(e)) for e in checked_entries(catalog, args.catalog, args.n, chosen)]
         plots.saturation(catalog, checks, out := args.out or f"{stem}_saturation.png")
         return _wrote(out)
     if args.kind == "potential":

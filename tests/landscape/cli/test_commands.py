@@ -57,7 +57,7 @@ def test_counts_say_which_search_found_what_growth_missed(capsys):
 
 
 def test_counts_show_the_stored_checks(capsys, tmp_path):
-    from enumerate.completeness import latest_curves, tail_of_curve
+    from enumerate.completeness import shown_curves, tail_of_curve
     from landscape.catalog import read_catalog
     code, out, _ = run(capsys, "counts", SHIPPED_12_6, "--checks")
     assert code == 0
@@ -67,7 +67,7 @@ def test_counts_show_the_stored_checks(capsys, tmp_path):
         if len(parts) == 14 and parts[0].isdigit():
             rows[parts[1]] = parts
     catalog = read_catalog(SHIPPED_12_6)
-    checked = {e.name: latest_curves(e) for e in catalog.entries.values() if latest_curves(e)}
+    checked = {e.name: shown_curves(e) for e in catalog.entries.values() if shown_curves(e)}
     assert checked and set(rows) == set(checked)
     for name, record in checked.items():
         assert int(rows[name][2]) == record["minima_before"]
@@ -82,7 +82,7 @@ def test_counts_show_the_stored_checks(capsys, tmp_path):
     code, out, _ = run(capsys, "counts", str(small), "--checks")
     assert code == 0 and "no completeness check with saturation curves stored" in out
     # the shipped N <= 7 checks (basin hopping alone, before curves were stored) are named only
-    older = {e.name for e in catalog.entries.values() if e.completeness and not latest_curves(e)}
+    older = {e.name for e in catalog.entries.values() if e.completeness and not shown_curves(e)}
     _, out, _ = run(capsys, "counts", SHIPPED_12_6, "--checks")
     assert older and set(out.split("not shown:")[1].splitlines()[0].split()) == older
 
