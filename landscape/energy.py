@@ -30,17 +30,6 @@ def powers(q, m, n):
     return q**m, q**n
 
 
-@njit(cache=True)
-def pair_terms(r, sig, eps, m, n, A, B):
-    """V(r), dV/dr and d2V/dr2 of one pair (no cutoff test)."""
-    q = sig / r
-    qm, qn = powers(q, m, n)
-    v = eps * (A * qm - B * qn)
-    dv = eps * (-m * A * qm + n * B * qn) / r
-    d2v = eps * (m * (m + 1.0) * A * qm - n * (n + 1.0) * B * qn) / (r * r)
-    return v, dv, d2v
-
-
 @njit(cache=True, inline="always")
 def even_powers(q2, mh, nh):
     """(q2^mh, q2^nh) for non-negative integer mh, nh: numba's binary exponentiation (the

@@ -202,13 +202,14 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
 
 
 @njit(cache=True)
-def _projected_newton_step(H, g, x, p):
+def _projected_newton_step(H, g, x, p, A, rot):
     """Newton step p = -(H + c P)^-1 g with P the projector on the three rigid-body
     modes (two translations, rotation about the centroid) and c the largest
     diagonal element of H, by Cholesky.  Returns False, leaving p undefined, if
     that matrix is not positive definite with margin 1e-10 c (then the
     eigen-decomposition path is taken): near a minimum it nearly always is, and a
-    14 x 14 Cholesky costs a fraction of an eigen-decomposition."""
+    14 x 14 Cholesky costs a fraction of an eigen-decomposition.
+    A (2N, 2N) and rot (2N,) are work space (the caller's, allocated once)."""
     D = x.shape[0]
     N = D // 2
     c = 0.0
@@ -218,20 +219,21 @@ def _projected_newton_step(H, g, x, p):
     if not c > 0.0:
         return False
     cx, cy = centroid(x)
-    rot = np.empty(D)
-    norm = 0.0
+    norm2 = 0.0
     for i in range(N):
         rot[2 * i] = -(x[2 * i + 1] - cy)
         rot[2 * i + 1] = x[2 * i] - cx
-        norm += rot[2 * i] ** 2 + rot[2 * i + 1] ** 2
-    norm = np.sqrt(norm)
-    A = H.copy()
+        norm2 += rot[2 * i] ** 2 + rot[2 * i + 1] ** 2
+    # c P = c / N on the like-axis entries (translations) + c rot rot^T / |rot|^2
+    translation = c / N
+    scale = c / norm2 if norm2 > 0.0 else 0.0
     for a in range(D):
+        ra = scale * rot[a]
         for b in range(D):
-            t = (1.0 / N) if (a % 2) == (b % 2) else 0.0
-            if norm > 0.0:
-                t += rot[a] * rot[b] / (norm * norm)
-            A[a, b] += c * t
+            t = ra * rot[b]
+            if ((a ^ b) & 1) == 0:
+                t += translation
+            A[a, b] = H[a, b] + t
     # in-place Cholesky, lower triangle
     for j in range(D):
         d = A[j, j]
@@ -241,11 +243,12 @@ def _projected_newton_step(H, g, x, p):
             return False
         d = np.sqrt(d)
         A[j, j] = d
+        inv = 1.0 / d
         for i in range(j + 1, D):
             v = A[i, j]
             for k in range(j):
                 v -= A[i, k] * A[j, k]
-            A[i, j] = v / d
+            A[i, j] = v * inv
     for i in range(D):          # L z = -g
         v = -g[i]
         for k in range(i):
@@ -274,6 +277,8 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
     gn = np.empty(D)
     xn = np.empty(D)
     p = np.empty(D)
+    work = np.empty((D, D))
+    rot = np.empty(D)
     u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
     gmax = _max_abs(g)
     it = 0
@@ -283,7 +288,7 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
             status = CONVERGED
             break
         H = hessian(x, species, sigma, eps, r_cut, m, n)
-        if not _projected_newton_step(H, g, x, p):
+        if not _projected_newton_step(H, g, x, p, work, rot):
             # not positive definite off the rigid-body modes: the |lambda| step
             w, V = np.linalg.eigh(H)
             lam_max = max(abs(w[0]), abs(w[-1]))

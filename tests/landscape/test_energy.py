@@ -46,7 +46,8 @@ def test_gradient_matches_finite_differences(mn, mixing, rng):
     assert np.abs(g - fd).max() < 1e-6 * scale
 
 
-@pytest.mark.parametrize("mn,mixing", list(itertools.product(POTENTIALS, MIXINGS)))
+# hessian has a loop per shipped exponent pair and a general one for even (14, 8) and odd (9, 5)
+@pytest.mark.parametrize("mn,mixing", list(itertools.product(POTENTIALS + [(14, 8), (9, 5)], MIXINGS)))
 def test_hessian_matches_finite_differences(mn, mixing, rng):
     pot = Potential(*mn, mixing)
     x, species = spread_configuration(pot, rng)
