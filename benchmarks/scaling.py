@@ -2,7 +2,7 @@
 
     python benchmarks/scaling.py [--nmax 9] [--ten] [--workers 2] [--potential 12,6] [--mixing jkr]
                                  [--effort E] [--perturbations K] [--mode-amplitudes A,A] [--chains 4]
-                                 [--no-check]
+                                 [--no-check] [--repeat K]
 
 The build of `clusters build --complete`, timed per size: the growth of every
 composition of size N from the checked size N - 1, then the completeness
@@ -14,11 +14,19 @@ peak memory (this process and its workers).  Below the table: the growth
 factor per added bubble and a projection of N + 1 and N + 2 from the last
 two sizes (one machine with these workers; K workers assuming the measured
 parallel efficiency carries over).  Nothing is written to catalogs/.
+
+--repeat K: then K more times, alternately, the growth of the largest size again from the
+checked size below it and the check of what it grew (on a copy), each with a pool of its own
+(forked from this process): one ratio per repeat, and their median.  Why: a single ratio on
+this shared machine scatters by 20-30 % (each of the two times does), and the issue's
+"check at most twice the growth" is a statement about the typical run.
 """
 from __future__ import annotations
 
 import argparse
+import copy
 import os
+import statistics
 import resource
 import time
 
@@ -49,6 +57,8 @@ def main():
                     help="the survey's normal-mode displacements, sigma_LL for the (12,6) well (0: none)")
     ap.add_argument("--chains", type=int, default=HoppingSettings.chains)
     ap.add_argument("--no-check", action="store_true", help="growth only")
+    ap.add_argument("--repeat", type=int, default=0,
+                    help="time the largest size's growth and check K more times, alternately")
     args = ap.parse_args()
     nmax = 10 if args.ten else args.nmax
     potential = Potential(*parse_exponents(args.potential), args.mixing)
@@ -78,7 +88,7 @@ def main():
                                          f"each per catalogued minimum, neighbourhood survey {args.perturbations} "
                                          "displacements of each and normal-mode displacements by "
                                          + (",".join(f"{a:g}" for a in args.mode_amplitudes) or "none")))
-    grow(potential, nmax, None, GrowthSettings(), args.workers, after_level=after_level)
+    catalog = grow(potential, nmax, None, GrowthSettings(), args.workers, after_level=after_level)
     head = ["N", "comps", "clusters", "minima", "candidates", "minimisations", "growth s", "check s",
             "check/growth", "added", "share", "peak MB"]
     print(" ".join(f"{h:>13}" for h in head))
@@ -96,6 +106,30 @@ def main():
             print(f"projected N = {b[0] + extra}: ~{b[2] * g_count**extra:.0f} clusters, ~{projected / 60:.1f} min on "
                   f"{args.workers} workers, ~{projected * args.workers / 64 / 60:.2f} min on 64 workers "
                   "(at this machine's per-worker rate and full efficiency)")
+    if args.repeat > 0 and not args.no_check:
+        repeat_largest(catalog, potential, nmax, args.repeat, args.workers, hopping, survey)
+
+
+def repeat_largest(catalog, potential, n: int, repeats: int, workers: int, hopping, survey) -> None:
+    """The growth of size n from the checked sizes below it and the check of what it grew,
+    `repeats` times alternately: a line each, then the median ratio."""
+    below = copy.copy(catalog)
+    below.entries = {k: e for k, e in catalog.entries.items() if sum(k) < n}
+    ratios = []
+    print(f"\n# N = {n} again, {repeats} times: growth from the checked N = {n - 1}, then the check of it (a copy)")
+    print(" ".join(f"{h:>13}" for h in ("repeat", "growth s", "check s", "check/growth")))
+    for k in range(1, repeats + 1):
+        t = time.perf_counter()
+        grown = grow(potential, n, None, GrowthSettings(), workers, reuse=below)
+        growth = time.perf_counter() - t
+        checked = copy.deepcopy(grown)
+        t = time.perf_counter()
+        run_completeness(checked, checked.at(n), hopping, workers, survey=survey)
+        check = time.perf_counter() - t
+        ratios.append(check / growth)
+        print(f"{k:>13} {growth:>13.3f} {check:>13.3f} {ratios[-1]:>13.3f}", flush=True)
+    print(f"median check/growth at N = {n}: {statistics.median(ratios):.3f} "
+          f"(range {min(ratios):.3f}-{max(ratios):.3f})")
 
 
 if __name__ == "__main__":
