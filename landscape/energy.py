@@ -53,6 +53,15 @@ def even_powers(q2, mh, nh):
 
 
 @njit(cache=True, inline="always")
+def pair_powers(q2, m, n, mh, nh, even):
+    """((sigma/r)^m, (sigma/r)^n) from q2 = (sigma/r)^2: even_powers(q2, m/2, n/2) for even
+    integer exponents (even, mh, nh from _even_halves), else powers of sqrt(q2)."""
+    if even:
+        return even_powers(q2, mh, nh)
+    return powers(np.sqrt(q2), m, n)
+
+
+@njit(cache=True, inline="always")
 def _even_halves(m, n):
     """(m/2, n/2, True) for even integer exponents, else (0, 0, False)."""
     mi = int(m)
@@ -97,10 +106,7 @@ def _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g):
             if r2 < rc * rc:
                 s = sigma[a, b]
                 q2 = (s * s) / r2
-                if even:
-                    qm, qn = even_powers(q2, mh, nh)
-                else:
-                    qm, qn = powers(np.sqrt(q2), m, n)
+                qm, qn = pair_powers(q2, m, n, mh, nh, even)
                 e = eps[a, b]
                 u += e * (A * qm - B * qn)
                 f = e * (mA * qm + nB * qn) / r2  # (dV/dr) / r
@@ -206,10 +212,7 @@ def _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, 
             r2b = dxb * dxb + dyb * dyb
             if r2a < c2:
                 q2 = s2 / r2a
-                if even:
-                    qm, qn = even_powers(q2, mh, nh)
-                else:
-                    qm, qn = powers(np.sqrt(q2), m, n)
+                qm, qn = pair_powers(q2, m, n, mh, nh, even)
                 ua += e * (A * qm - B * qn)
                 f = e * (mA * qm + nB * qn) / r2a
                 gxa += f * dxa
@@ -218,10 +221,7 @@ def _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, 
                 ga[2 * j + 1] -= f * dya
             if r2b < c2:
                 q2 = s2 / r2b
-                if even:
-                    qm, qn = even_powers(q2, mh, nh)
-                else:
-                    qm, qn = powers(np.sqrt(q2), m, n)
+                qm, qn = pair_powers(q2, m, n, mh, nh, even)
                 ub += e * (A * qm - B * qn)
                 f = e * (mA * qm + nB * qn) / r2b
                 gxb += f * dxb

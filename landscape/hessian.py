@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from landscape.energy import _even_halves, even_powers, lj_coefficients, powers
+from landscape.energy import _even_halves, lj_coefficients, pair_powers
 
 
 @njit(cache=True, inline="always")
@@ -43,10 +43,7 @@ def _hessian_pairs(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, H):
                 continue
             s = sigma[a, b]
             q2 = (s * s) / r2
-            if even:
-                qm, qn = even_powers(q2, mh, nh)
-            else:
-                qm, qn = powers(np.sqrt(q2), m, n)
+            qm, qn = pair_powers(q2, m, n, mh, nh, even)
             e = eps[a, b] / r2
             t = e * (mA * qm + nB * qn)          # V'/r
             w = (e * (mmA * qm - nnB * qn) - t) / r2
