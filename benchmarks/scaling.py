@@ -26,8 +26,8 @@ from __future__ import annotations
 import argparse
 import copy
 import os
-import statistics
 import resource
+import statistics
 import time
 
 from enumerate.completeness import run_completeness
