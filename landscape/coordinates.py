@@ -63,7 +63,24 @@ def _species_code(path: str, number: int, text: str) -> int:
 def _frame(path: str, species: list, xy: list, scale: float):
     if len(species) < 2:
         raise InputError(f"{path} holds fewer than two bubbles")
-    return np.array(xy, dtype=float) * scale, np.array(species, dtype=np.int64)
+    positions = np.array(xy, dtype=float) * scale
+    i, j, r2 = closest_pair(positions)
+    if r2 == 0.0:
+        x, y = xy[i]
+        raise InputError(f"{path}: bubbles {i + 1} and {j + 1} sit at one point ({x:g}, {y:g}); "
+                         f"the energy of a pair is undefined there")
+    return positions, np.array(species, dtype=np.int64)
+
+
+def closest_pair(positions: np.ndarray) -> tuple[int, int, float]:
+    """(i, j, r^2) of the closest two bubbles of positions (N, 2), N >= 2, i < j, with r^2 as the
+    energy kernels compute it: 0 for one point, and for two closer than 1e-154 (the square
+    underflows), where a pair's energy is undefined."""
+    d = positions[:, None, :] - positions[None, :, :]
+    r2 = d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]
+    r2[np.tril_indices(len(positions))] = np.inf
+    i, j = np.unravel_index(np.argmin(r2), r2.shape)
+    return int(i), int(j), float(r2[i, j])
 
 
 def _read_csv(path: str, scale: float):

@@ -9,6 +9,7 @@ is given when the nearest-neighbour distances are far from contact (wrong units)
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,6 +17,7 @@ import numpy as np
 from landscape.classify import KNOWN, NEW, Classifier
 from landscape.cluster import Catalog
 from landscape.composition import composition_name
+from landscape.coordinates import closest_pair
 from landscape.distance import align
 from landscape.energy import energy_gradient
 from landscape.errors import InputError
@@ -58,12 +60,16 @@ def identify(catalog: Catalog, positions: np.ndarray, species: np.ndarray, relax
     classifier = Classifier.for_entry(entry, catalog.potential, catalog.settings)
     x = positions.ravel().astype(float)
     hint = units_hint(positions, species, catalog.potential)
+    i, j, r2 = closest_pair(positions)
+    grad = np.empty_like(x)
+    u = energy_gradient(x, species, *catalog.potential.tables(), grad) if r2 > 0.0 else math.inf
+    if not math.isfinite(u):   # not a configuration any minimiser can start from
+        raise InputError(f"the energy of the {name} configuration is not finite: bubbles {i + 1} and {j + 1} "
+                         f"are {math.sqrt(r2):.3g} sigma_LL apart")
     if relax:
         xs, us, gs = classifier.quench(x[None, :], species)
         y, u, g = xs[0], us[0], gs[0]
     else:
-        grad = np.empty_like(x)
-        u = energy_gradient(x, species, *catalog.potential.tables(), grad)
         y, g = x, _max_abs(grad)
     outcome = classifier.classify(y, u, g, species)
     result = Identification(name, outcome.kind, energy=float(u), verdict=outcome.verdict, hint=hint)

@@ -45,3 +45,22 @@ def test_targets(tmp_path):
         bad.write_text(body)
         with pytest.raises(InputError, match=message):
             read_target(str(bad), 3)
+
+
+@pytest.mark.parametrize("second", ["0,0", "1e-200,0"])
+def test_two_bubbles_on_one_point_are_refused_by_name(tmp_path, second):
+    # exactly one point, or so close that r^2 underflows: the pair energy has no value there
+    path = tmp_path / "c.csv"
+    path.write_text(f"species,x,y\nS,0,0\nL,1,0\nS,{second}\nL,0,1\n")
+    with pytest.raises(InputError, match=r"bubbles 1 and 3 sit at one point \(0, 0\)"):
+        read_frames(str(path))
+
+
+def test_bubbles_close_but_apart_are_read(tmp_path):
+    from landscape.coordinates import closest_pair
+    path = tmp_path / "c.csv"
+    path.write_text("species,x,y\nS,0,0\nL,1,0\nS,1e-8,0\nL,0,1\n")
+    (positions, species), = read_frames(str(path))
+    assert positions[2, 0] == 1e-8 and list(species) == [0, 1, 0, 1]
+    i, j, r2 = closest_pair(positions)
+    assert (i, j) == (0, 2) and r2 == 1e-8 * 1e-8

@@ -268,6 +268,16 @@ def test_pixel_coordinates_get_a_units_hint(capsys):
     assert code == 0 and "cluster 19" in out and "hint" not in out
 
 
+@pytest.mark.parametrize("relax", [[], ["--no-relax"]])
+def test_identify_refuses_a_configuration_whose_energy_overflows(capsys, tmp_path, relax):
+    # 1e-30 sigma_LL apart: (sigma/r)^12 overflows to an infinite energy, no start for a minimiser
+    path = tmp_path / "close.csv"
+    path.write_text("species,x,y\nS,0,0\nS,1e-30,0\nL,1,0\nL,0,1\n")
+    code, out, err = run(capsys, "identify", SHIPPED_12_6, str(path), *relax)
+    assert code == 2 and out == ""
+    assert err.strip().count("\n") == 0 and "not finite: bubbles 1 and 2 are 1e-30 sigma_LL apart" in err
+
+
 def test_build_to_eight_checks_each_size_by_default_and_plots_saturation(capsys, tmp_path):
     from landscape.catalog import read_catalog
     path = tmp_path / "s8.h5"
