@@ -31,6 +31,12 @@ def fingerprint_of_minimum(minimum) -> np.ndarray:
     return fp
 
 
+def keep_fingerprint(minimum, fp: np.ndarray) -> None:
+    """Give a minimum the fingerprint computed for it elsewhere (in a worker), so that
+    fingerprint_of_minimum does not compute it again."""
+    minimum.__dict__["_fingerprint"] = fp
+
+
 def same_minimum(energy_a: float, fingerprint_a: np.ndarray, energy_b: float, fingerprint_b: np.ndarray,
                  energy_tol: float, geometry_tol: float) -> bool:
     """Two minima with one certificate are the same minimum iff their energies agree

@@ -2,7 +2,11 @@
 import numpy as np
 import pytest
 
-from enumerate.grow import grow, needed_compositions
+import pickle
+
+from enumerate.grow import ClusterBlock, grow, needed_compositions
+from landscape.cluster import Cluster
+from landscape.minima_index import fingerprint, fingerprint_of_minimum
 from landscape.potential import Potential
 
 
@@ -79,6 +83,28 @@ def test_worker_count_does_not_change_result():
         assert [c.certificate for c in entry.clusters] == [c.certificate for c in other.clusters]
         assert np.array_equal([c.energy for c in entry.clusters], [c.energy for c in other.clusters])
         assert entry.stats == other.stats
+
+
+def test_a_block_of_clusters_crosses_a_pipe_unchanged(catalog_12_6):
+    # what a growth worker sends: fresh clusters (no parents, index, variant), as the classifier made them
+    grown = catalog_12_6.entries[(3, 3)].all_minima()
+    fresh = [Cluster(c.positions, c.species, c.energy, c.certificate, c.adjacency, c.n_contacts, c.contact_class,
+                     c.eigenvalues, c.gradient_max, c.ambiguous) for c in grown]
+    fresh[1].ambiguous = True            # every field must travel, the rare values too
+    block = pickle.loads(pickle.dumps(ClusterBlock.of(fresh)))
+    back = block.clusters()
+    assert len(back) == len(fresh) == len(grown) > 20
+    for a, b in zip(fresh, back):
+        for name in ("positions", "species", "adjacency", "eigenvalues"):
+            x, y = getattr(a, name), getattr(b, name)
+            assert x.dtype == y.dtype and x.shape == y.shape and x.tobytes() == y.tobytes()
+        assert (a.energy, a.certificate, a.n_contacts, a.contact_class, a.gradient_max, a.ambiguous) == \
+               (b.energy, b.certificate, b.n_contacts, b.contact_class, b.gradient_max, b.ambiguous)
+        assert (b.parents, b.found_by, b.index, b.variant) == ([], "growth", 0, 0)
+        # the fingerprint the worker computed comes along (not computed again) and is the geometry's
+        assert np.shares_memory(fingerprint_of_minimum(b), block.fingerprints)
+        assert fingerprint_of_minimum(b).tobytes() == fingerprint(a.positions, a.species).tobytes()
+    assert ClusterBlock.of([]).clusters() == []
 
 
 def test_requested_compositions_bring_their_ancestors():
