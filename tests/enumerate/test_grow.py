@@ -1,8 +1,8 @@
 """Counts computed by the engine, asserted against the paper (Zhang et al.; ../shared/SPEC.md)."""
+import pickle
+
 import numpy as np
 import pytest
-
-import pickle
 
 from enumerate.grow import ClusterBlock, grow, needed_compositions
 from landscape.cluster import Cluster
