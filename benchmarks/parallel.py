@@ -10,10 +10,12 @@ pool, not reading or writing the file nor the interpreter's start (those cost th
 number of workers: the last lines time them for the largest shipped file).  'side by side': the
 1-worker run in K independent processes at once (no pool, no shared work), the slowest of them;
 'ceiling' = K x (1 worker) / (side by side) is the speed-up K workers could reach if the pool cost
-nothing: what the machine itself loses when K cores run at once (K / ceiling - 1 of each core).  Rows: the growth of
-N <= 8 (`build --no-complete`), the completeness check of N = 8 (`complete --n 8`), the
-transition states of N = 6 (`connect --n 6`), and 3S3L samples by quench, basin hopping,
-equilibrium Langevin and protocol 1 (`sample`).  The issue's target: a speed-up of at least 1.8
+nothing: what the machine itself loses when K cores run at once (K / ceiling - 1 of each core);
+'of ceiling' = speed-up / ceiling, what the pool keeps of it (1 = the pool costs nothing; the
+ceiling scatters too, so a row can exceed 1).  Rows: the growth of N <= 8 (`build
+--no-complete`), the completeness check of N = 8 (`complete --n 8`), the transition states of
+N = 6 (`connect --n 6`), and 3S3L samples by quench, basin hopping, equilibrium Langevin and
+protocol 1 (`sample`).  The issue's target: a speed-up of at least 1.8
 on 2 workers for every run over a few seconds.
 """
 from __future__ import annotations
@@ -111,9 +113,9 @@ def main():
         write_s = time.perf_counter() - start
     print(f"# parallel efficiency, (12,6) JKR, 1 and {args.workers} workers, {os.cpu_count()} cores")
     print(f"{'command':<40} {'1 worker s':>11} {f'{args.workers} workers s':>12} {'speed-up':>9} "
-          f"{'side by side s':>15} {'ceiling':>8}")
+          f"{'side by side s':>15} {'ceiling':>8} {'of ceiling':>11}")
     for label, one, many, ratio, side, ceiling in rows:
-        print(f"{label:<40} {one:11.2f} {many:12.2f} {ratio:9.2f} {side:15.2f} {ceiling:8.2f}")
+        print(f"{label:<40} {one:11.2f} {many:12.2f} {ratio:9.2f} {side:15.2f} {ceiling:8.2f} {ratio / ceiling:11.2f}")
     print(f"reading {os.path.basename(SHIPPED)}: {read_s:.2f} s; writing it: {write_s:.2f} s "
           "(once per command, on any number of workers)")
 
