@@ -18,7 +18,8 @@ import numpy as np
 
 from enumerate.sites import contact_sites, overlaps
 from landscape.classify import Relaxer, relax
-from landscape.cluster import Catalog, Cluster, CompositionEntry, empty_stats, index_minima
+from landscape.cluster import (Catalog, Cluster, CompositionEntry, empty_stats, index_minima, minima_arrays,
+                               minima_from_arrays)
 from landscape.composition import compositions_of, species_array
 from landscape.errors import InputError
 from landscape.minima_index import MinimaIndex, fingerprint_of_minimum, keep_fingerprint
@@ -39,8 +40,9 @@ class GrowTask:
 
 
 def grow_from_parent(task: GrowTask):
-    """Worker: (rejection counts, the MS clusters reached as a ClusterBlock in order of first
-    arrival, how many candidates reached each) for one parent and one added species."""
+    """Worker: (rejection counts, the MS clusters reached, in order of first arrival, as
+    cluster.minima_arrays, their fingerprints (K, N(N-1)/2), how many candidates reached each)
+    for one parent and one added species."""
     positions, species, potential, settings = task.positions, task.species, task.potential, task.settings
     r_min = potential.r_min
     counts = empty_stats()
@@ -62,62 +64,14 @@ def grow_from_parent(task: GrowTask):
             found.append(cluster)
     # the Relaxer answers a minimum met again with the same Cluster object: send each once with its
     # count, and its fingerprint, so that the parent's merge (one process for all workers) does
-    # the least work
+    # the least work; stacked arrays, as the file holds them, pickle in a fraction of the time
+    # of Cluster objects (some fifteen small objects each)
     reached: dict[int, list] = {}
     for cluster in found:
         reached.setdefault(id(cluster), [cluster, 0])[1] += 1
-    return counts, ClusterBlock.of([c for c, _ in reached.values()]), [k for _, k in reached.values()]
-
-
-@dataclass(frozen=True)
-class ClusterBlock:
-    """K clusters just out of the classifier (no parents, index or variant yet) as a few
-    stacked arrays: what a growth worker sends the parent.  Pickling a Cluster costs some
-    fifteen small objects (about 20 us to dump and 40 us to load at N = 8), a block that many
-    in all, whatever K.
-
-    positions (K, N, 2), species (K, N), adjacency (K, N, N), eigenvalues (K, 2N),
-    fingerprints (K, N(N-1)/2); energy, gradient_max, n_contacts, ambiguous (K,);
-    certificate, contact_class: K strings each.
-    """
-
-    positions: np.ndarray
-    species: np.ndarray
-    adjacency: np.ndarray
-    eigenvalues: np.ndarray
-    fingerprints: np.ndarray
-    energy: np.ndarray
-    gradient_max: np.ndarray
-    n_contacts: np.ndarray
-    ambiguous: np.ndarray
-    certificate: list
-    contact_class: list
-
-    @classmethod
-    def of(cls, clusters: list[Cluster]) -> "ClusterBlock":
-        def stacked(values, dtype):
-            return np.array(list(values), dtype=dtype)
-        return cls(stacked((c.positions for c in clusters), np.float64),
-                   stacked((c.species for c in clusters), np.int64),
-                   stacked((c.adjacency for c in clusters), bool),
-                   stacked((c.eigenvalues for c in clusters), np.float64),
-                   stacked((fingerprint_of_minimum(c) for c in clusters), np.float64),
-                   stacked((c.energy for c in clusters), np.float64),
-                   stacked((c.gradient_max for c in clusters), np.float64),
-                   stacked((c.n_contacts for c in clusters), np.int64),
-                   stacked((c.ambiguous for c in clusters), bool),
-                   [c.certificate for c in clusters], [c.contact_class for c in clusters])
-
-    def clusters(self) -> list[Cluster]:
-        """The K clusters again, each with its fingerprint (its arrays are views of the block's)."""
-        out = []
-        for k, certificate in enumerate(self.certificate):
-            cluster = Cluster(self.positions[k], self.species[k], float(self.energy[k]), certificate,
-                              self.adjacency[k], int(self.n_contacts[k]), self.contact_class[k],
-                              self.eigenvalues[k], float(self.gradient_max[k]), bool(self.ambiguous[k]))
-            keep_fingerprint(cluster, self.fingerprints[k])
-            out.append(cluster)
-        return out
+    clusters = [c for c, _ in reached.values()]
+    return (counts, minima_arrays(clusters, len(child_species)),
+            np.array([fingerprint_of_minimum(c) for c in clusters]), [k for _, k in reached.values()])
 
 
 # ---------------------------------------------------------------- bookkeeping
@@ -262,10 +216,11 @@ def _merge_composition(n_s: int, n_l: int, refs: list[str], results: list, setti
     """The composition's entry from its tasks' results, merged in task order."""
     stats = empty_stats()
     merger = _Merger(settings)
-    for ref, (counts, block, reached) in zip(refs, results):
+    for ref, (counts, arrays, fingerprints, reached) in zip(refs, results):
         for k, v in counts.items():
             stats[k] += v
-        for cluster, times in zip(block.clusters(), reached):
+        for cluster, fingerprint, times in zip(minima_from_arrays(arrays), fingerprints, reached):
+            keep_fingerprint(cluster, fingerprint)
             merger.add(cluster, ref, times)
     stats.update(merger.counts)
     return merger.entry(n_s, n_l, stats)

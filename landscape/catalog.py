@@ -38,7 +38,8 @@ import h5py
 import numpy as np
 
 from landscape import __version__
-from landscape.cluster import Catalog, Cluster, CompositionEntry, End, Sample, STAT_KEYS, TransitionState
+from landscape.cluster import (STAT_KEYS, TEXT_FIELDS, Catalog, Cluster, CompositionEntry, End, Sample,
+                               TransitionState, minima_arrays, minima_from_arrays)
 from landscape.composition import composition_name, parse_composition
 from landscape.contacts import CONTACT_RULE, contact_names, parse_contact_names
 from landscape.errors import InputError
@@ -70,48 +71,21 @@ def _put_text(group: h5py.Group, name: str, texts: list[str]) -> None:
 
 
 def _write_minima(group: h5py.Group, minima: list[Cluster], n: int):
-    K = len(minima)
-    group["index"] = np.array([c.index for c in minima], dtype=np.int64)
-    group["positions"] = np.array([c.positions for c in minima]).reshape(K, n, 2)
-    group["species"] = np.array([c.species for c in minima], dtype=np.int8).reshape(K, n)
-    group["energy"] = np.array([c.energy for c in minima], dtype=float)
-    group["energy_per_bubble"] = np.array([c.energy_per_bubble for c in minima], dtype=float)
-    group["n_contacts"] = np.array([c.n_contacts for c in minima], dtype=np.int64)
-    contacts = np.array([c.adjacency for c in minima], dtype=np.uint8).reshape(K, n, n)
-    if K >= 64:   # 0/1 matrices: gzip shrinks them about tenfold (the float arrays do not gain)
-        group.create_dataset("contacts", data=contacts, compression="gzip", compression_opts=4)
-    else:
-        group["contacts"] = contacts
-    _put_text(group, "class", [c.contact_class for c in minima])
-    _put_text(group, "certificate", [c.certificate for c in minima])
-    group["hessian_eigenvalues"] = np.array([c.eigenvalues for c in minima]).reshape(K, 2 * n)
-    group["gradient_max"] = np.array([c.gradient_max for c in minima], dtype=float)
-    group["ambiguous"] = np.array([c.ambiguous for c in minima], dtype=bool)
-    _put_text(group, "parents", [" ".join(c.parents) for c in minima])
-    _put_text(group, "found_by", [c.found_by for c in minima])
-    group["variant"] = np.array([c.variant for c in minima], dtype=np.int64)
+    for name, values in minima_arrays(minima, n).items():
+        if name in TEXT_FIELDS:
+            _put_text(group, name, values)
+        elif name == "contacts" and len(minima) >= 64:
+            # 0/1 matrices: gzip shrinks them about tenfold (the float arrays do not gain)
+            group.create_dataset(name, data=values, compression="gzip", compression_opts=4)
+        else:
+            group[name] = values
+        if name == "energy":
+            group["energy_per_bubble"] = np.array([c.energy_per_bubble for c in minima], dtype=float)
 
 
 def _read_minima(d: dict) -> list[Cluster]:
     """Clusters from the arrays of one set of minima (_load_minima)."""
-    out = []
-    positions = d["positions"].astype(float)
-    species = d["species"].astype(np.int64)
-    adjacency = d["contacts"].astype(bool)
-    eigenvalues = d["hessian_eigenvalues"].astype(float)
-    energy, gradient_max = d["energy"].tolist(), d["gradient_max"].tolist()
-    index, variant, n_contacts = d["index"].tolist(), d["variant"].tolist(), d["n_contacts"].tolist()
-    ambiguous = d["ambiguous"].tolist()
-    texts = {name: [_text(v) for v in d[name]] for name in ("parents", "certificate", "class", "found_by")}
-    for k in range(len(index)):
-        parents = texts["parents"][k]
-        out.append(Cluster(
-            positions=positions[k], species=species[k], energy=energy[k], certificate=texts["certificate"][k],
-            adjacency=adjacency[k], n_contacts=n_contacts[k], contact_class=texts["class"][k],
-            eigenvalues=eigenvalues[k], gradient_max=gradient_max[k], ambiguous=bool(ambiguous[k]),
-            parents=parents.split() if parents else [], found_by=texts["found_by"][k],
-            index=index[k], variant=variant[k]))
-    return out
+    return minima_from_arrays({**d, **{name: [_text(v) for v in d[name]] for name in TEXT_FIELDS}})
 
 
 def _write_sample(group: h5py.Group, sample: Sample, n: int):

@@ -59,6 +59,56 @@ class Cluster:
         return base if self.variant == 0 else f"{base}v{self.variant}"
 
 
+TEXT_FIELDS = ("class", "certificate", "parents", "found_by")
+
+
+def minima_arrays(minima: list[Cluster], n: int) -> dict:
+    """The fields of K minima of n bubbles, stacked: the catalogue file's datasets (catalog.py)
+    and what a growth worker sends its parent (a dozen objects in all instead of some fifteen
+    per minimum).  positions (K, n, 2), species (K, n) int8, contacts (K, n, n) uint8 (the
+    adjacency), hessian_eigenvalues (K, 2n); index, variant, n_contacts (K,) int64; energy,
+    gradient_max (K,) float; ambiguous (K,) bool; TEXT_FIELDS: K strings each (parents
+    space-separated).  minima_from_arrays gives the minima back."""
+    K = len(minima)
+    return {
+        "index": np.array([c.index for c in minima], dtype=np.int64),
+        "positions": np.array([c.positions for c in minima], dtype=float).reshape(K, n, 2),
+        "species": np.array([c.species for c in minima], dtype=np.int8).reshape(K, n),
+        "energy": np.array([c.energy for c in minima], dtype=float),
+        "n_contacts": np.array([c.n_contacts for c in minima], dtype=np.int64),
+        "contacts": np.array([c.adjacency for c in minima], dtype=np.uint8).reshape(K, n, n),
+        "class": [c.contact_class for c in minima],
+        "certificate": [c.certificate for c in minima],
+        "hessian_eigenvalues": np.array([c.eigenvalues for c in minima], dtype=float).reshape(K, 2 * n),
+        "gradient_max": np.array([c.gradient_max for c in minima], dtype=float),
+        "ambiguous": np.array([c.ambiguous for c in minima], dtype=bool),
+        "parents": [" ".join(c.parents) for c in minima],
+        "found_by": [c.found_by for c in minima],
+        "variant": np.array([c.variant for c in minima], dtype=np.int64),
+    }
+
+
+def minima_from_arrays(d: dict) -> list[Cluster]:
+    """The minima of minima_arrays' dict d (text fields as str); their arrays are views of d's."""
+    positions = d["positions"].astype(float)
+    species = d["species"].astype(np.int64)
+    adjacency = d["contacts"].astype(bool)
+    eigenvalues = d["hessian_eigenvalues"].astype(float)
+    energy, gradient_max = d["energy"].tolist(), d["gradient_max"].tolist()
+    index, variant, n_contacts = d["index"].tolist(), d["variant"].tolist(), d["n_contacts"].tolist()
+    ambiguous = d["ambiguous"].tolist()
+    out = []
+    for k in range(len(index)):
+        parents = d["parents"][k]
+        out.append(Cluster(
+            positions=positions[k], species=species[k], energy=energy[k], certificate=d["certificate"][k],
+            adjacency=adjacency[k], n_contacts=n_contacts[k], contact_class=d["class"][k],
+            eigenvalues=eigenvalues[k], gradient_max=gradient_max[k], ambiguous=bool(ambiguous[k]),
+            parents=parents.split() if parents else [], found_by=d["found_by"][k],
+            index=index[k], variant=variant[k]))
+    return out
+
+
 @dataclass
 class Sample:
     """Cluster probabilities from one sampling run of one composition.

@@ -4,8 +4,8 @@ import pickle
 import numpy as np
 import pytest
 
-from enumerate.grow import ClusterBlock, grow, needed_compositions
-from landscape.cluster import Cluster
+from enumerate.grow import _composition_tasks, _merge_composition, grow, grow_from_parent, needed_compositions
+from landscape.cluster import Cluster, minima_arrays, minima_from_arrays
 from landscape.minima_index import fingerprint, fingerprint_of_minimum
 from landscape.potential import Potential
 
@@ -91,8 +91,8 @@ def test_a_block_of_clusters_crosses_a_pipe_unchanged(catalog_12_6):
     fresh = [Cluster(c.positions, c.species, c.energy, c.certificate, c.adjacency, c.n_contacts, c.contact_class,
                      c.eigenvalues, c.gradient_max, c.ambiguous) for c in grown]
     fresh[1].ambiguous = True            # every field must travel, the rare values too
-    block = pickle.loads(pickle.dumps(ClusterBlock.of(fresh)))
-    back = block.clusters()
+    block = pickle.loads(pickle.dumps(minima_arrays(fresh, 6)))
+    back = minima_from_arrays(block)
     assert len(back) == len(fresh) == len(grown) > 20
     for a, b in zip(fresh, back):
         for name in ("positions", "species", "adjacency", "eigenvalues"):
@@ -101,10 +101,18 @@ def test_a_block_of_clusters_crosses_a_pipe_unchanged(catalog_12_6):
         assert (a.energy, a.certificate, a.n_contacts, a.contact_class, a.gradient_max, a.ambiguous) == \
                (b.energy, b.certificate, b.n_contacts, b.contact_class, b.gradient_max, b.ambiguous)
         assert (b.parents, b.found_by, b.index, b.variant) == ([], "growth", 0, 0)
-        # the fingerprint the worker computed comes along (not computed again) and is the geometry's
-        assert np.shares_memory(fingerprint_of_minimum(b), block.fingerprints)
-        assert fingerprint_of_minimum(b).tobytes() == fingerprint(a.positions, a.species).tobytes()
-    assert ClusterBlock.of([]).clusters() == []
+    assert minima_from_arrays(minima_arrays([], 6)) == []
+
+
+def test_the_growth_message_brings_each_clusters_fingerprint(catalog_12_6):
+    # the fingerprint the worker computed comes along (not computed again) and is the geometry's
+    tasks, refs = _composition_tasks(catalog_12_6, 3, 3, catalog_12_6.potential, catalog_12_6.settings)
+    results = [pickle.loads(pickle.dumps(grow_from_parent(t))) for t in tasks]
+    entry = _merge_composition(3, 3, refs, results, catalog_12_6.settings)
+    assert len(entry.all_minima()) > 20
+    for b in entry.all_minima():
+        assert any(np.shares_memory(fingerprint_of_minimum(b), sent) for _, _, sent, _ in results)
+        assert fingerprint_of_minimum(b).tobytes() == fingerprint(b.positions, b.species).tobytes()
 
 
 def test_requested_compositions_bring_their_ancestors():
