@@ -289,7 +289,8 @@ def read_catalog(path: str) -> Catalog:
     if os.path.isdir(path):
         raise InputError(f"{path} is a directory, not a catalogue file")
     if not os.path.isfile(path):
-        raise InputError(f"no such catalogue file: {path}")
+        shipped = ", ".join(shipped_catalogs())
+        raise InputError(f"no such catalogue file: {path}" + (f" (shipped catalogues: {shipped})" if shipped else ""))
     try:
         with h5py.File(path, "r") as f:
             a = f.attrs
@@ -348,4 +349,33 @@ def default_path(potential: Potential, folder: str = "catalogs") -> str:
     return os.path.join(folder, potential.name() + ".h5")
 
 
-__all__ = ["read_catalog", "write_catalog", "default_path", "composition_name"]
+def shipped_catalogs() -> dict[str, str]:
+    """The catalogues that come with the package, name (lj12-6_jkr) -> file.  An install keeps
+    them in landscape/shipped/; a checkout (or an editable install) in catalogs/ beside landscape/."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for folder in (os.path.join(here, "shipped"), os.path.join(os.path.dirname(here), "catalogs")):
+        if os.path.isdir(folder):
+            found = {f[:-3]: os.path.join(folder, f) for f in sorted(os.listdir(folder)) if f.endswith(".h5")}
+            if found:
+                return found
+    return {}
+
+
+def resolve_catalog(path: str, write: bool = False) -> str:
+    """A catalogue argument as a file: an existing file as given; else, for reading, the shipped
+    catalogue of that name (`lj12-6_jkr` or `lj12-6_jkr.h5`), so that the shipped ones work from
+    any folder.  A writer is never pointed into the installed package: it is told to copy."""
+    if os.path.exists(path) or os.path.dirname(path):
+        return path
+    name = path[:-3] if path.endswith(".h5") else path
+    shipped = shipped_catalogs()
+    if name not in shipped:
+        return path            # read_catalog names the missing file and the shipped ones
+    if write:
+        raise InputError(f"{path} is not a file here; {name} is a shipped catalogue and stays as shipped: "
+                         f"copy it first (cp {shipped[name]} .)")
+    return shipped[name]
+
+
+__all__ = ["read_catalog", "write_catalog", "default_path", "composition_name", "resolve_catalog",
+           "shipped_catalogs"]

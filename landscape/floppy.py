@@ -106,7 +106,7 @@ def floppy_walk(x0, species, contact, overlap, i, j, pairs, step, max_steps):
         x = x + (step / biggest) * v
         for _ in range(30):       # back onto the constraint curve
             residual = _squared_lengths(x, pairs) - target
-            if np.max(np.abs(residual)) < 1e-13:
+            if residual.shape[0] == 0 or np.max(np.abs(residual)) < 1e-13:   # no contact left to keep (N = 2)
                 break
             R = 2.0 * rigidity_matrix(x, pairs)
             x = x - np.linalg.lstsq(R, residual)[0]

@@ -110,7 +110,11 @@ def entry_for(potential: Potential, key: tuple[int, int], folder: str = "catalog
 
     if sum(key) > NMAX_LIMIT:
         raise InputError(f"composition {composition_name(*key)} has N = {sum(key)} > {NMAX_LIMIT}")
+    from landscape.catalog import shipped_catalogs
+
     path = default_path(potential, folder)
+    if not os.path.exists(path):     # outside a checkout: the catalogue shipped with the package
+        path = shipped_catalogs().get(potential.name(), path)
     if os.path.exists(path):
         catalog = read_catalog(path)
         if key in catalog.entries:

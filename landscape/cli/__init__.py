@@ -89,6 +89,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             parser.print_help()
             return 0
+        _resolve_catalogs(args)
         return args.run(args)
     except InputError as exc:
         print(f"clusters: error: {exc}", file=sys.stderr)
@@ -123,6 +124,21 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+
+
+# commands that write into the catalogue they are given (identify only with --add)
+WRITERS = {"complete", "sample", "connect"}
+
+
+def _resolve_catalogs(args) -> None:
+    """Catalogue arguments naming a shipped catalogue (clusters counts lj12-6_jkr) become its file."""
+    from landscape.catalog import resolve_catalog
+
+    write = args.command in WRITERS or getattr(args, "add", False) is True
+    for attr in ("catalog", "catalog_a", "catalog_b"):
+        value = getattr(args, attr, None)
+        if isinstance(value, str) and value:
+            setattr(args, attr, resolve_catalog(value, write=write))
 
 
 def _caused_by(exc: BaseException, kind: type) -> bool:

@@ -43,3 +43,13 @@ def test_a_contact_whose_loss_leaves_the_cluster_rigid_has_no_walk():
     extra = np.vstack([pairs, [(2, 3)]])        # not a real contact, but a sixth constraint
     path, end = floppy_walk(x, SPECIES, CONTACT, OVERLAP, 0, 1, extra[1:], 0.01, 100)
     assert end == NOT_FLOPPY and len(path) == 1
+
+
+def test_a_pair_whose_only_contact_breaks_walks_apart():
+    """N = 2: no contact is kept, so there is nothing to project back onto; the pair just separates."""
+    x = np.array([0.0, 0.0, 1.0, 0.0])
+    species = np.zeros(2, dtype=np.int64)
+    path, end = floppy_walk(x, species, CONTACT, OVERLAP, 0, 1, np.zeros((0, 2), dtype=np.int64), 0.01, 50)
+    assert end != NOT_FLOPPY and len(path) > 1
+    r01 = [np.hypot(p[0] - p[2], p[1] - p[3]) for p in path]
+    assert np.all(np.diff(r01) > 0)
