@@ -112,7 +112,7 @@ class QuenchSurvey:
 def survey_tasks(entry: CompositionEntry, classifier: Classifier, runs: int, seed: int,
                  quench: QuenchSettings) -> list:
     """The blocks of `runs` random quenches (the quench protocol's starts, blocks and seeds)."""
-    return quench_blocks(classifier, species_array(entry.n_s, entry.n_l), runs, seed, quench)
+    return list(quench_blocks(classifier, species_array(entry.n_s, entry.n_l), runs, seed, quench))
 
 
 def merge_survey(runs: int, settings, block_outcomes: list) -> QuenchSurvey:

@@ -18,10 +18,11 @@ from landscape.errors import InputError
 
 
 def parse_compositions(text: str | None) -> list[tuple[int, int]] | None:
-    """'3S3L,2S4L' -> [(3, 3), (2, 4)]; None or 'all' -> None (every composition)."""
+    """'3S3L,2S4L' -> [(3, 3), (2, 4)], each once, in the order given; None or 'all' -> None
+    (every composition)."""
     if text is None or text.strip().lower() == "all":
         return None
-    keys = [parse_composition(t) for t in text.split(",") if t.strip()]
+    keys = list(dict.fromkeys(parse_composition(t) for t in text.split(",") if t.strip()))
     if not keys:
         raise InputError(f"no composition in {text!r}")
     return keys

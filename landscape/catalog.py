@@ -32,16 +32,17 @@ import json
 import math
 import os
 import re
-import tempfile
 
 import h5py
 import numpy as np
 
 from landscape import __version__
-from landscape.cluster import (STAT_KEYS, TEXT_FIELDS, Catalog, Cluster, CompositionEntry, End, Sample,
-                               TransitionState, minima_arrays, minima_from_arrays)
+from landscape.atomic import atomic_file
+from landscape.cluster import (FRAGMENTED, MINIMUM, MISSING, STAT_KEYS, TEXT_FIELDS, UNSTABLE, Catalog, Cluster,
+                               CompositionEntry, End, Sample, TransitionState, minima_arrays, minima_from_arrays)
 from landscape.composition import composition_name, parse_composition
-from landscape.contacts import CONTACT_RULE, contact_names, parse_contact_names
+from landscape.contacts import (CONTACT_RULE, HYPERSTATIC, HYPOSTATIC, ISOSTATIC, contact_names,
+                                parse_contact_names)
 from landscape.errors import InputError
 from landscape.labels import CANONICAL_GEOMETRY_RULE
 from landscape.potential import Potential
@@ -105,7 +106,9 @@ def _write_sample(group: h5py.Group, sample: Sample, n: int):
     group.create_dataset("unknown_certificates", data=list(sample.unknown_certificates), dtype=_STR)
 
 
-def _read_sample(name: str, group: h5py.Group) -> Sample:
+def _read_sample(name: str, group: h5py.Group, n_clusters: int) -> Sample:
+    """One stored sample; its counts must be K = n_clusters non-negative integers and its run
+    tallies non-negative and no more than its runs (InputError naming the dataset)."""
     a = group.attrs
     parameters = json.loads(_text(a["parameters"]))
     n_unstable = int(a["n_unstable"])
@@ -114,8 +117,17 @@ def _read_sample(name: str, group: h5py.Group) -> Sample:
     else:   # files before n_not_placed counted placement failures as not MS
         n_not_placed = int(parameters.get("runs_not_placed", 0))
         n_unstable -= n_not_placed
+    counts = _read_array(group, "count")
+    where = f"samples/{name}"
+    if counts.shape != (n_clusters,) or not np.issubdtype(counts.dtype, np.integer) or np.any(counts < 0):
+        raise InputError(f"{where}/count must hold {n_clusters} non-negative integers (one per cluster), "
+                         f"got shape {counts.shape} of {counts.dtype}")
+    tallies = [n_unstable, n_not_placed, int(a["n_fragmented"]), int(a["n_unknown"])]
+    if min(tallies) < 0 or int(counts.sum()) + sum(tallies) > int(a["runs"]):
+        raise InputError(f"{where}: its counts and tallies must be non-negative and add up to at most "
+                         f"its {int(a['runs'])} runs")
     return Sample(name=name, protocol=_text(a["protocol"]), parameters=parameters,
-                  seed=int(a["seed"]), runs=int(a["runs"]), counts=_read_array(group, "count"),
+                  seed=int(a["seed"]), runs=int(a["runs"]), counts=counts,
                   n_unstable=n_unstable, n_fragmented=int(a["n_fragmented"]),
                   n_unknown=int(a["n_unknown"]), unknown_positions=_read_array(group, "unknown_positions"),
                   unknown_certificates=[_text(c) for c in _read_array(group, "unknown_certificates")],
@@ -146,8 +158,30 @@ def _write_transition_states(group: h5py.Group, entry) -> None:
     group["first_start"] = np.array([t.first_start for t in tss], dtype=np.int64)
 
 
-def _read_transition_states(group: h5py.Group):
+def _read_transition_states(group: h5py.Group, entry: CompositionEntry):
+    """The stored transition states of `entry`, checked: one row per TS in every dataset, finite
+    energies and Hessian eigenvalues, known end kinds, and every end at a minimum naming one of
+    the entry's clusters or variants (InputError naming the dataset, '/energy' etc.)."""
     d = {name: _read_array(group, name) for name in group}     # it holds datasets only
+    T = len(d["energy"])
+    for name, values in d.items():
+        if values.shape[:1] != (T,):
+            raise InputError(f"/{name} has {values.shape[:1]} rows, /energy {T}")
+    for name in ("positions", "energy", "hessian_eigenvalues", "negative_eigenvalue", "gradient_max"):
+        if not np.issubdtype(d[name].dtype, np.floating) or not np.all(np.isfinite(d[name])):
+            raise InputError(f"/{name} must hold finite floating-point numbers")
+    known = {(c.index, 0) for c in entry.clusters} | {(v.index, v.variant) for v in entry.variants}
+    for side in (0, 1):
+        kinds = [_text(v) for v in d[f"end{side}_kind"]]
+        if not set(kinds) <= _END_KINDS:
+            raise InputError(f"/end{side}_kind holds {sorted(set(kinds) - _END_KINDS)[0]!r}; known: "
+                             f"{', '.join(sorted(_END_KINDS))}")
+        for k, kind in enumerate(kinds):
+            end = (int(d[f"end{side}_index"][k]), int(d[f"end{side}_variant"][k]))
+            if kind == MINIMUM and end not in known:
+                raise InputError(f"/end{side}_index: transition state {k + 1} ends at cluster {end[0]}"
+                                 + (f" variant {end[1]}" if end[1] else "")
+                                 + f", which {entry.name} does not hold (1..{len(entry.clusters)})")
     # each column converted once (as in _read_minima), then split into transition states
     positions, species = d["positions"].astype(float), d["species"].astype(np.int64)
     eigenvalues = d["hessian_eigenvalues"].astype(float)
@@ -168,63 +202,56 @@ def _read_transition_states(group: h5py.Group):
     return out, connect
 
 
+_END_KINDS = {MINIMUM, MISSING, FRAGMENTED, UNSTABLE}
+
+
 def _text(value) -> str:
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
 def write_catalog(catalog: Catalog, path: str) -> None:
-    """Write atomically: temporary file in the target folder, then rename."""
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(suffix=".h5.tmp", dir=folder)
-    os.close(fd)
+    """Write atomically (landscape.atomic: a temporary file beside `path`, then a rename; SIGINT
+    and SIGTERM wait for the write).  A file it replaces keeps its permissions."""
     try:
-        with h5py.File(tmp, "w") as f:
-            p = catalog.potential
-            a = f.attrs
-            a["format"] = FORMAT
-            a["format_version"] = FORMAT_VERSION
-            a["package_version"] = __version__
-            a["created"] = catalog.meta.get("created") or _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-            a["potential_m"], a["potential_n"] = p.m, p.n
-            a["mixing"], a["ratio"], a["cutoff"] = p.mixing, p.ratio, p.cutoff
-            a["sigma_S"], a["sigma_L"] = p.diameters
-            a["well_width"] = p.well_width()
-            a["contact_rule"] = CONTACT_RULE
-            a["canonical_geometry_rule"] = CANONICAL_GEOMETRY_RULE
-            a["index_rule"] = INDEX_RULE
-            a["species_codes"] = "0 = S (small), 1 = L (large)"
-            a["units"] = "energy eps_LL, length sigma_LL (sigma_L = 1), mass 1, k_B = 1"
-            for key, value in catalog.settings.as_dict().items():
-                a[f"growth_{key}"] = value
-            a["nmax"] = catalog.nmax
-            for entry in sorted(catalog.entries.values(), key=lambda e: (e.n, -e.n_s)):
-                g = f.create_group(f"N{entry.n}/{entry.name}")
-                counts = entry.class_counts()
-                g.attrs.update({"n": entry.n, "n_S": entry.n_s, "n_L": entry.n_l,
-                                "n_clusters": len(entry.clusters), "n_variants": len(entry.variants),
-                                **{f"n_{k}": v for k, v in counts.items()},
-                                **{f"stats_{k}": int(entry.stats.get(k, 0)) for k in STAT_KEYS}})
-                g.attrs.update({f"complete_{k}": v for k, v in entry.completeness.items()})
-                if entry.completeness_history:
-                    g.attrs["complete_history"] = json.dumps(entry.completeness_history, sort_keys=True)
-                _write_minima(g, entry.clusters, entry.n)
-                _write_minima(g.create_group("variants"), entry.variants, entry.n)
-                if entry.connect:
-                    _write_transition_states(g.create_group("transition_states"), entry)
-                samples = g.create_group("samples")
-                for sample in entry.samples.values():
-                    _write_sample(samples.create_group(sample.name), sample, entry.n)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a catalogue is meant to be shared
-        os.replace(tmp, path)
-    except BaseException as exc:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        if isinstance(exc, (OSError, RuntimeError)):   # h5py reports a full disk as RuntimeError
-            raise InputError(f"cannot write {path}: {_reason(exc)}; the file is unchanged") from None
-        raise
+        with atomic_file(path, defer=True) as tmp:
+            with h5py.File(tmp, "w") as f:
+                p = catalog.potential
+                a = f.attrs
+                a["format"] = FORMAT
+                a["format_version"] = FORMAT_VERSION
+                a["package_version"] = __version__
+                a["created"] = catalog.meta.get("created") or _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+                a["potential_m"], a["potential_n"] = p.m, p.n
+                a["mixing"], a["ratio"], a["cutoff"] = p.mixing, p.ratio, p.cutoff
+                a["sigma_S"], a["sigma_L"] = p.diameters
+                a["well_width"] = p.well_width()
+                a["contact_rule"] = CONTACT_RULE
+                a["canonical_geometry_rule"] = CANONICAL_GEOMETRY_RULE
+                a["index_rule"] = INDEX_RULE
+                a["species_codes"] = "0 = S (small), 1 = L (large)"
+                a["units"] = "energy eps_LL, length sigma_LL (sigma_L = 1), mass 1, k_B = 1"
+                for key, value in catalog.settings.as_dict().items():
+                    a[f"growth_{key}"] = value
+                a["nmax"] = catalog.nmax
+                for entry in sorted(catalog.entries.values(), key=lambda e: (e.n, -e.n_s)):
+                    g = f.create_group(f"N{entry.n}/{entry.name}")
+                    counts = entry.class_counts()
+                    g.attrs.update({"n": entry.n, "n_S": entry.n_s, "n_L": entry.n_l,
+                                    "n_clusters": len(entry.clusters), "n_variants": len(entry.variants),
+                                    **{f"n_{k}": v for k, v in counts.items()},
+                                    **{f"stats_{k}": int(entry.stats.get(k, 0)) for k in STAT_KEYS}})
+                    g.attrs.update({f"complete_{k}": v for k, v in entry.completeness.items()})
+                    if entry.completeness_history:
+                        g.attrs["complete_history"] = json.dumps(entry.completeness_history, sort_keys=True)
+                    _write_minima(g, entry.clusters, entry.n)
+                    _write_minima(g.create_group("variants"), entry.variants, entry.n)
+                    if entry.connect:
+                        _write_transition_states(g.create_group("transition_states"), entry)
+                    samples = g.create_group("samples")
+                    for sample in entry.samples.values():
+                        _write_sample(samples.create_group(sample.name), sample, entry.n)
+    except (OSError, RuntimeError) as exc:   # h5py reports a full disk as RuntimeError
+        raise InputError(f"cannot write {path}: {_reason(exc)}; the file is unchanged") from None
 
 
 def _reason(exc: BaseException) -> str:
@@ -264,11 +291,21 @@ def _load_minima(where: str, group, n: int, n_s: int) -> dict:
     species = d["species"]
     if species.size and (not np.isin(species, (0, 1)).all() or np.any((species == 0).sum(axis=1) != n_s)):
         raise InputError(f"{where}/species holds codes other than the composition's (0 = S, 1 = L)")
-    for name in ("positions", "energy"):
+    for name in ("positions", "energy", "energy_per_bubble", "hessian_eigenvalues", "gradient_max"):
         values = d[name]
         if not np.issubdtype(values.dtype, np.floating) or not np.all(np.isfinite(values)):
             raise InputError(f"{where}/{name} must hold finite floating-point numbers")
+    for name in ("index", "variant", "n_contacts"):
+        if not np.issubdtype(d[name].dtype, np.integer) or np.any(d[name] < 0):
+            raise InputError(f"{where}/{name} must hold non-negative integers")
+    classes = {_text(c) for c in d["class"]}
+    if not classes <= _CLASSES:
+        raise InputError(f"{where}/class holds {sorted(classes - _CLASSES)[0]!r}; known classes: "
+                         f"{', '.join(sorted(_CLASSES))}")
     return d
+
+
+_CLASSES = {ISOSTATIC, HYPERSTATIC, HYPOSTATIC}
 
 
 def _load_composition(path: str, level_name: str, name: str, group) -> tuple[int, int, dict, dict]:
@@ -280,7 +317,17 @@ def _load_composition(path: str, level_name: str, name: str, group) -> tuple[int
     minima = _load_minima(where, group, n_s + n_l, n_s)
     if "variants" not in group:
         raise InputError(f"{where} lacks the group 'variants'")
-    return n_s, n_l, minima, _load_minima(where + "/variants", group["variants"], n_s + n_l, n_s)
+    variants = _load_minima(where + "/variants", group["variants"], n_s + n_l, n_s)
+    K = len(minima["index"])
+    if not np.array_equal(minima["index"], np.arange(1, K + 1)):
+        raise InputError(f"{where}/index must number the clusters 1..{K} in order")
+    if len(set(minima["certificate"].tolist())) != K:
+        raise InputError(f"{where}/certificate names one cluster twice")
+    pairs = set(zip(variants["index"].tolist(), variants["variant"].tolist()))
+    if len(pairs) != len(variants["index"]) or any(not 1 <= i <= K or v < 1 for i, v in pairs):
+        raise InputError(f"{where}/variants: each (index, variant) must be unique, with index in 1..{K} "
+                         f"and variant >= 1")
+    return n_s, n_l, minima, variants
 
 
 def read_catalog(path: str) -> Catalog:
@@ -320,9 +367,16 @@ def read_catalog(path: str) -> Catalog:
                     if "complete_history" in attrs:
                         entry.completeness_history = json.loads(_text(attrs["complete_history"]))
                     if "transition_states" in g:
-                        entry.transition_states, entry.connect = _read_transition_states(g["transition_states"])
+                        try:
+                            entry.transition_states, entry.connect = _read_transition_states(
+                                g["transition_states"], entry)
+                        except InputError as exc:
+                            raise InputError(f"{path}:/{level_name}/{name}/transition_states{exc}") from None
                     for sname, sg in g.get("samples", {}).items():
-                        entry.samples[sname] = _read_sample(sname, sg)
+                        try:
+                            entry.samples[sname] = _read_sample(sname, sg, len(entry.clusters))
+                        except InputError as exc:
+                            raise InputError(f"{path}:/{level_name}/{name}/{exc}") from None
                     catalog.entries[(n_s, n_l)] = entry
             return catalog
     except InputError as exc:

@@ -10,7 +10,8 @@ from landscape.potential import S, L
 
 NMAX_LIMIT = 10   # the largest cluster size any command accepts
 
-_PATTERN = re.compile(r"^\s*(\d+)\s*S\s*(\d+)\s*L\s*$", re.IGNORECASE)
+# ASCII digits only: int() would read Arabic-Indic or fullwidth digits as 0-9
+_PATTERN = re.compile(r"^\s*([0-9]+)\s*S\s*([0-9]+)\s*L\s*$", re.IGNORECASE | re.ASCII)
 
 
 def parse_composition(text: str) -> tuple[int, int]:

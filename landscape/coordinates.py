@@ -10,6 +10,7 @@ InputError naming the file and line.
 from __future__ import annotations
 
 import math
+import os
 import re
 
 import numpy as np
@@ -17,9 +18,19 @@ import numpy as np
 from landscape.errors import InputError
 
 
+# a measured cluster holds a few bubbles; a bigger file is refused before it is read
+MAX_FILE_BYTES = 64 * 2**20
+MAX_FILE_BUBBLES = 1000
+
+
 def _lines(path: str) -> list[str]:
     try:
-        with open(path, encoding="utf-8") as f:
+        size = os.path.getsize(path)
+        if size > MAX_FILE_BYTES:
+            raise InputError(f"{path} is {size / 2**20:.0f} MiB; a coordinate or target file may hold "
+                             f"at most {MAX_FILE_BYTES // 2**20} MiB")
+        # utf-8-sig: spreadsheet programs start a CSV with a byte-order mark
+        with open(path, encoding="utf-8-sig") as f:
             return f.read().splitlines()
     except UnicodeDecodeError as exc:
         raise InputError(f"{path} is not a UTF-8 text file (byte {exc.start}: {exc.reason})") from None
@@ -48,7 +59,8 @@ def _floats(path: str, number: int, values) -> list[float] | None:
     return out
 
 
-def _check_scale(scale: float) -> float:
+def check_scale(scale: float) -> float:
+    """--scale, which must be a positive finite number."""
     if not (isinstance(scale, (int, float)) and math.isfinite(scale) and scale > 0):
         raise InputError(f"--scale must be a positive finite number, got {scale!r}")
     return float(scale)
@@ -63,6 +75,8 @@ def _species_code(path: str, number: int, text: str) -> int:
 def _frame(path: str, species: list, xy: list, scale: float):
     if len(species) < 2:
         raise InputError(f"{path} holds fewer than two bubbles")
+    if len(species) > MAX_FILE_BUBBLES:
+        raise InputError(f"{path} holds {len(species)} bubbles; a cluster file may hold at most {MAX_FILE_BUBBLES}")
     positions = np.array(xy, dtype=float) * scale
     i, j, r2 = closest_pair(positions)
     if r2 == 0.0:
@@ -96,10 +110,27 @@ def _read_csv(path: str, scale: float):
         x, y = xy_row
         species.append(_species_code(path, number, parts[0]))
         xy.append((x, y))
+        if len(species) > MAX_FILE_BUBBLES:
+            break   # _frame refuses it
     return [_frame(path, species, xy, scale)]
 
 
 _PROPERTIES = re.compile(r"Properties=(\S+)", re.IGNORECASE)
+
+
+def _properties(path: str, number: int, text: str) -> list[tuple[str, int]]:
+    """The columns named by an extxyz Properties value NAME:TYPE:WIDTH:...: [(name, width), ...]."""
+    fields = text.split(":")
+    try:
+        if len(fields) % 3:
+            raise ValueError
+        columns = [(fields[i].lower(), int(fields[i + 2])) for i in range(0, len(fields), 3)]
+    except ValueError:
+        raise InputError(f"{path}:{number}: malformed Properties={text!r} (expected NAME:TYPE:WIDTH:..., "
+                         f"e.g. species:S:1:pos:R:3)") from None
+    if any(width < 1 for _, width in columns):
+        raise InputError(f"{path}:{number}: Properties={text!r} gives a column a width below 1")
+    return columns
 
 
 def _read_extxyz(path: str, scale: float):
@@ -112,19 +143,22 @@ def _read_extxyz(path: str, scale: float):
             count = int(lines[k].strip())
         except ValueError:
             raise InputError(f"{path}:{k + 1}: expected the number of bubbles of a frame") from None
+        if count > MAX_FILE_BUBBLES:
+            raise InputError(f"{path}:{k + 1}: a frame of {count} bubbles; a cluster may hold at most "
+                             f"{MAX_FILE_BUBBLES}")
         if count < 2 or k + 2 + count > len(lines):
             raise InputError(f"{path}:{k + 1}: frame of {count} bubbles is incomplete or too small")
         columns = [("species", 1), ("pos", 3)]
         match = _PROPERTIES.search(lines[k + 1])
         if match:
-            fields = match.group(1).split(":")
-            columns = [(fields[i].lower(), int(fields[i + 2])) for i in range(0, len(fields) - 2, 3)]
+            columns = _properties(path, k + 2, match.group(1))
         offsets, at = {}, 0
         for name, width in columns:
             offsets[name] = (at, width)
             at += width
-        if "pos" not in offsets:
-            raise InputError(f"{path}:{k + 2}: the Properties of the frame name no 'pos' column")
+        if "pos" not in offsets or offsets["pos"][1] < 2:
+            raise InputError(f"{path}:{k + 2}: the Properties of the frame name no 'pos' column of "
+                             f"at least 2 values")
         kind = "bubble" if "bubble" in offsets else "species"
         species, xy = [], []
         for number in range(k + 3, k + 3 + count):
@@ -148,7 +182,7 @@ def _read_extxyz(path: str, scale: float):
 def read_frames(path: str, scale: float = 1.0) -> list[tuple[np.ndarray, np.ndarray]]:
     """Every cluster in a CSV (one) or extxyz (one per frame) file:
     [(positions (N, 2) * scale, species (N,)), ...]."""
-    scale = _check_scale(scale)
+    scale = check_scale(scale)
     if path.lower().endswith((".xyz", ".extxyz")):
         return _read_extxyz(path, scale)
     return _read_csv(path, scale)

@@ -14,9 +14,8 @@ from __future__ import annotations
 
 import csv
 import json
-import os
-import tempfile
 
+from landscape.atomic import atomic_file
 from landscape.potential import SPECIES_NAMES
 
 FORMATS = ("extxyz", "json", "csv")
@@ -64,18 +63,8 @@ def cluster_record(entry, cluster, sample=None) -> dict:
 
 
 def _write_atomic(path: str, write):
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", newline="") as f:
-            write(f)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
+    with atomic_file(path) as tmp, open(tmp, "w", newline="") as f:
+        write(f)
 
 
 def export(catalog, entries, fmt: str, path: str) -> int:

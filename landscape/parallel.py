@@ -16,7 +16,9 @@ Ctrl-C is handled once, by the parent, which then stops the workers.
 """
 from __future__ import annotations
 
+import collections
 import ctypes
+import itertools
 import multiprocessing
 import os
 import signal
@@ -63,8 +65,11 @@ def _run_chunk(fn: Callable, chunk: list) -> list:
 
 
 def default_workers() -> int:
-    """All cores of this machine."""
-    return os.cpu_count() or 1
+    """All cores this process may run on (its CPU affinity, where the system has one)."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except AttributeError:
+        return os.cpu_count() or 1
 
 
 class Pool:
@@ -116,6 +121,40 @@ class Pool:
             chunksize = max(1, len(tasks) // 32)
         return self._pool().map(fn, tasks, chunksize=chunksize)
 
+    def imap(self, fn: Callable, tasks: Iterable, chunksize: int = 1) -> Iterator:
+        """fn(task) for every task, in task order, taking tasks from the iterable only as workers
+        free up: at most a few chunks per worker are in flight, so neither the tasks nor the results
+        of a long run pile up in memory (a sample of 10^9 quenches costs what one of 10^4 does)."""
+        if self.workers <= 1 and self.scheduler is None:
+            yield from map(fn, tasks)
+            return
+        window = 4 * self.workers
+        tasks = iter(tasks)
+        pending: collections.deque = collections.deque()
+        while True:
+            while len(pending) < window:
+                chunk = list(itertools.islice(tasks, chunksize))
+                if not chunk:
+                    break
+                pending.append(self._submit_chunk(fn, chunk))
+            if not pending:
+                return
+            yield from self._chunk_result(pending.popleft())
+
+    def _submit_chunk(self, fn: Callable, chunk: list):
+        if self.scheduler is not None:
+            self._dask_client()
+            future = self._client.submit(_run_chunk, fn, chunk, pure=False)
+            self._futures.append(future)
+            return future
+        return self._pool().submit(_run_chunk, fn, chunk)
+
+    def _chunk_result(self, future) -> list:
+        result = future.result()
+        if self.scheduler is not None:
+            self._futures.remove(future)
+        return result
+
     def map_groups(self, fn: Callable, groups: Sequence[Sequence], chunksize: int | None = None) -> Iterator[list]:
         """fn over the tasks of every group in one map (no worker waits at the end of a group, nor a
         Dask cluster for a round trip per group): yields each group's results, in task order, as
@@ -123,7 +162,7 @@ class Pool:
         results = self.map(fn, [t for group in groups for t in group], chunksize)
         return ([next(results) for _ in group] for group in groups)
 
-    def _dask_map(self, fn: Callable, tasks: list) -> Iterator:
+    def _dask_client(self):
         if self._client is None:
             try:
                 from distributed import Client
@@ -136,6 +175,10 @@ class Pool:
             except OSError as exc:
                 from landscape.errors import InputError
                 raise InputError(f"cannot reach the Dask scheduler at {self.scheduler}: {exc}") from None
+        return self._client
+
+    def _dask_map(self, fn: Callable, tasks: list) -> Iterator:
+        self._dask_client()
         # a few chunks per worker thread: one message per task would cost more than the task
         threads = max(1, sum(self._client.nthreads().values()))
         size = max(1, len(tasks) // (4 * threads))
@@ -170,10 +213,15 @@ def map_tasks(fn: Callable, tasks: Iterable, workers: int | None = None, chunksi
               progress: Callable | None = None) -> list:
     """[fn(t) for t in tasks], in task order, on `workers` processes.
     progress(result) is called in the parent as each result arrives, in order."""
-    out = []
+    return list(stream_tasks(fn, tasks, workers, chunksize or 1, progress))
+
+
+def stream_tasks(fn: Callable, tasks: Iterable, workers: int | None = None, chunksize: int = 1,
+                 progress: Callable | None = None) -> Iterator:
+    """fn(t) for t in tasks, yielded in task order as they arrive (Pool.imap: memory does not
+    grow with the number of tasks); progress(result) is called for each."""
     with Pool(workers) as pool:
-        for result in pool.map(fn, list(tasks), chunksize):
-            out.append(result)
+        for result in pool.imap(fn, tasks, chunksize):
             if progress is not None:
                 progress(result)
-    return out
+            yield result

@@ -7,11 +7,14 @@ renderer when the figure is saved.
 """
 from __future__ import annotations
 
+import os
+
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 from scipy.stats import spearmanr
 
+from landscape.atomic import atomic_file
 from landscape.cluster import Catalog, CompositionEntry, Sample
 
 
@@ -23,6 +26,13 @@ def _subplots(*args, figsize=None, **kwargs):
 CLASS_STYLE = {"isostatic": dict(marker="o", color="tab:blue"),
                "hyperstatic": dict(marker="s", color="tab:red"),
                "hypostatic": dict(marker="^", color="tab:green")}
+
+
+def _save(fig, out: str, dpi: int) -> None:
+    """Write the figure atomically (the format follows out's extension): a full disk or a
+    signal never leaves a partial PNG or SVG."""
+    with atomic_file(out) as tmp:
+        fig.savefig(tmp, dpi=dpi, format=os.path.splitext(out)[1][1:].lower() or None)
 
 
 def _title(catalog: Catalog) -> str:
@@ -62,7 +72,7 @@ def energy_probability(catalog: Catalog, entry: CompositionEntry, sample: Sample
                  f"{sample.classified} classified)\nSpearman rho = {rho:.2f} (p = {pval:.2g})", fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    _save(fig, out, dpi=130)
     return float(rho), float(pval)
 
 
@@ -94,7 +104,7 @@ def class_counts(catalogs: list, out: str):
     ax.tick_params(axis="x", rotation=90, labelsize=6)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    _save(fig, out, dpi=130)
 
 
 def saturation(catalog: Catalog, checks: list, out: str):
@@ -135,7 +145,7 @@ def saturation(catalog: Catalog, checks: list, out: str):
     axes[0].legend(fontsize=7)
     fig.suptitle(f"{_title(catalog)}: saturation of the completeness check", fontsize=10)
     fig.tight_layout()
-    fig.savefig(out, dpi=120)
+    _save(fig, out, dpi=120)
 
 
 # ------------------------------------------------------------------ galleries and potentials
@@ -185,7 +195,7 @@ def gallery(catalog: Catalog, entry: CompositionEntry, out: str, columns: int = 
                  f"within 45% of the contact distance)", fontsize=9)
     # keep 0.4 inch for the title whatever the height, so it never runs into the first row
     fig.tight_layout(rect=(0, 0, 1, 1 - 0.4 / (1.7 * rows)))
-    fig.savefig(out, dpi=130)
+    _save(fig, out, dpi=130)
 
 
 def pair_potentials(catalog: Catalog, out: str):
@@ -202,7 +212,7 @@ def pair_potentials(catalog: Catalog, out: str):
     ax.set_title(f"{_title(catalog)}, cutoff {pot.cutoff:g} sigma_ij, well width {pot.well_width():.4f}", fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    _save(fig, out, dpi=130)
 
 
 def gap_figure(results: list, reference_name: str, out: str):
@@ -227,7 +237,7 @@ def gap_figure(results: list, reference_name: str, out: str):
         ax.set_ylabel("delta = (D - dS) / dS")
     fig.suptitle(f"peripheral gap of {reference_name} (hyperstatic for (12,6)) against the range of the potential", fontsize=9)
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    _save(fig, out, dpi=130)
 
 
 def probabilities(catalog: Catalog, entry: CompositionEntry, series: list, out: str):
@@ -260,7 +270,7 @@ def probabilities(catalog: Catalog, entry: CompositionEntry, series: list, out: 
     ax.set_title(entry.name, fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    _save(fig, out, dpi=130)
 
 
 def disconnectivity_graph(catalog: Catalog, entry: CompositionEntry, out: str, sample: Sample | None = None,
@@ -299,7 +309,7 @@ def disconnectivity_graph(catalog: Catalog, entry: CompositionEntry, out: str, s
     for side in ("top", "right", "bottom"):
         ax.spines[side].set_visible(False)
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    _save(fig, out, dpi=130)
     return dg
 
 
@@ -325,7 +335,7 @@ def path_profile(entry: CompositionEntry, steps: list, out: str):
     ax.set_ylabel("energy U (eps_LL)")
     ax.set_title(f"{entry.name}: lowest-barrier path {steps[0][0]} -> {steps[-1][0]}", fontsize=9)
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    _save(fig, out, dpi=130)
 
 
 def thermo(catalog: Catalog, entry: CompositionEntry, temperatures, out: str):
@@ -352,7 +362,7 @@ def thermo(catalog: Catalog, entry: CompositionEntry, temperatures, out: str):
     bottom.set_xlabel("k_B T (eps_LL)")
     bottom.set_ylabel("C(T) / k_B")
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    _save(fig, out, dpi=130)
 
 
 def explain(catalog: Catalog, entry: CompositionEntry, sample: Sample, predictions: dict, out: str):
@@ -375,4 +385,4 @@ def explain(catalog: Catalog, entry: CompositionEntry, sample: Sample, predictio
     axes[0][0].legend(fontsize=7)
     fig.suptitle(f"{entry.name}, {_title(catalog)}", fontsize=9)
     fig.tight_layout()
-    fig.savefig(out, dpi=130)
+    _save(fig, out, dpi=130)

@@ -26,7 +26,7 @@ from landscape.cluster import CompositionEntry, Sample
 from landscape.composition import species_array
 from landscape.dynamics import cooling_runs, insertion_runs
 from landscape.errors import InputError
-from landscape.parallel import map_tasks
+from landscape.parallel import stream_tasks
 from landscape.potential import Potential
 from landscape.sampling import Tally, box_side
 from landscape.settings import CoolingSettings, EquilibriumSettings, GrowthSettings, InsertionSettings, check_seed
@@ -119,7 +119,7 @@ def sample_protocol(entry: CompositionEntry, potential: Potential, settings: Gro
     tasks = [ProtocolBlock(classifier, species, seeds[b:b + BLOCK], orders[b:b + BLOCK], protocol)
              for b in range(0, runs, BLOCK)]
     total = Tally(len(entry.clusters))
-    for tally in map_tasks(protocol_block, tasks, workers,
+    for tally in stream_tasks(protocol_block, tasks, workers,
                            progress=(lambda t: progress(BLOCK)) if progress else None):
         total.merge(tally)
     recorded = {k: v for k, v in protocol.as_dict().items() if k not in ("boundary", "order")}
@@ -230,7 +230,7 @@ def sample_equilibrium(entry: CompositionEntry, potential: Potential, settings: 
     tasks = [EquilibriumChain(classifier, entry.clusters[0].species, int(seeds[c]), start, side, per[c], eq)
              for c in range(eq.chains) if per[c] > 0]
     total = Tally(len(entry.clusters))
-    for tally in map_tasks(equilibrium_chain, tasks, workers):
+    for tally in stream_tasks(equilibrium_chain, tasks, workers):
         total.merge(tally)
     recorded = dict(eq.as_dict(), cell_side=side, thermostat="BAOAB Langevin, constant T",
                     wall="harmonic, k_wall = 100", start="cluster 1 at the cell's centre",

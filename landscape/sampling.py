@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import datetime as _dt
 from dataclasses import dataclass
+from typing import Iterator
 
 import numpy as np
 
@@ -25,7 +26,7 @@ from landscape.classify import FRAGMENTED, KNOWN, NEW, Classifier
 from landscape.cluster import CompositionEntry, Sample
 from landscape.composition import species_array
 from landscape.errors import InputError
-from landscape.parallel import map_tasks
+from landscape.parallel import stream_tasks
 from landscape.potential import Potential
 from landscape.settings import GrowthSettings, HoppingSettings, QuenchSettings, check_seed
 
@@ -132,11 +133,12 @@ def quench_block(task: QuenchBlock) -> Tally:
 
 
 def quench_blocks(classifier: Classifier, species: np.ndarray, runs: int, seed: int,
-                  quench: QuenchSettings) -> list[QuenchBlock]:
-    """The blocks of a quench sample of `runs` runs: the one split every quench survey uses."""
+                  quench: QuenchSettings) -> Iterator[QuenchBlock]:
+    """The blocks of a quench sample of `runs` runs, made as they are taken: the one split every
+    quench survey uses."""
     n_blocks = -(-runs // BLOCK)
-    return [QuenchBlock(classifier, species, seed, b, n_blocks, min(BLOCK, runs - b * BLOCK), quench)
-            for b in range(n_blocks)]
+    return (QuenchBlock(classifier, species, seed, b, n_blocks, min(BLOCK, runs - b * BLOCK), quench)
+            for b in range(n_blocks))
 
 
 def sample_quench(entry: CompositionEntry, potential: Potential, settings: GrowthSettings, runs: int, seed: int,
@@ -149,8 +151,8 @@ def sample_quench(entry: CompositionEntry, potential: Potential, settings: Growt
     species = species_array(entry.n_s, entry.n_l)
     tasks = quench_blocks(classifier, species, runs, seed, quench)
     total = Tally(len(entry.clusters))
-    tallies = map_tasks(quench_block, tasks, workers,
-                        progress=(lambda t: progress(BLOCK)) if progress else None)
+    tallies = stream_tasks(quench_block, tasks, workers,
+                           progress=(lambda t: progress(BLOCK)) if progress else None)
     for tally in tallies:
         total.merge(tally)
     parameters = {"packing": quench.packing, "box_side": box_side(species, potential, quench.packing),

@@ -16,10 +16,9 @@ site is written to a temporary folder and renamed into place.
 from __future__ import annotations
 
 import os
-import shutil
-import tempfile
 from html import escape
 
+from landscape.atomic import atomic_folder
 from landscape.cluster import MINIMUM, Catalog, CompositionEntry
 from landscape.contacts import contact_names
 from landscape.errors import InputError
@@ -158,11 +157,8 @@ def write_site(catalog: Catalog, out: str) -> int:
     if os.path.exists(out) and (not os.path.isdir(out) or (os.listdir(out) and
                                                            not os.path.exists(os.path.join(out, MARKER)))):
         raise InputError(f"{out} exists and is not a catalogue site written by this package; choose another --out")
-    parent = os.path.dirname(out)
-    os.makedirs(parent, exist_ok=True)
-    tmp = tempfile.mkdtemp(dir=parent, prefix=".site-")
     pages = 0
-    try:
+    with atomic_folder(out) as tmp:
         def put(rel, text):
             nonlocal pages
             path = os.path.join(tmp, rel)
@@ -177,15 +173,4 @@ def write_site(catalog: Catalog, out: str) -> int:
                 for c in e.clusters:
                     put(f"{e.name}/{c.index}.html", cluster_page(catalog, e, c))
         open(os.path.join(tmp, MARKER), "w").close()
-        os.chmod(tmp, 0o755)
-        if os.path.exists(out):
-            old = out + ".old-" + str(os.getpid())
-            os.replace(out, old)
-            os.replace(tmp, out)
-            shutil.rmtree(old)
-        else:
-            os.replace(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return pages

@@ -198,16 +198,29 @@ def anneal(entry: CompositionEntry, potential, t0: float, rate: float, start: st
 
 
 def parse_temperatures(text: str) -> np.ndarray:
-    """'FIRST:LAST:COUNT' -> COUNT evenly spaced temperatures (0 < FIRST <= LAST <= 100)."""
+    """The --temperatures option -> temperatures (K,), k_B T in eps_LL, each in (0, 100]:
+    'FIRST:LAST:COUNT' (COUNT evenly spaced values, FIRST <= LAST), one value '0.2', or a comma
+    list '0.1,0.2,0.3' (kept in the order given)."""
     from landscape.errors import InputError
+    usage = "FIRST:LAST:COUNT (e.g. 0.01:0.5:50), one value (0.2) or a comma list (0.1,0.2,0.3)"
+    text = text.strip()
     try:
-        first, last, count = text.split(":")
-        first, last, count = float(first), float(last), int(count)
+        if ":" in text:
+            first, last, count = text.split(":")
+            first, last, count = float(first), float(last), int(count)
+            if not (np.isfinite(first) and np.isfinite(last) and first <= last and 1 <= count <= 10000):
+                raise InputError(f"--temperatures FIRST:LAST:COUNT needs FIRST <= LAST and 1..10000 values, "
+                                 f"got {text!r}")
+            values = np.linspace(first, last, count)
+        else:
+            values = np.array([float(v) for v in text.split(",")])
+            if len(values) > 10000:
+                raise InputError(f"--temperatures takes at most 10000 values, got {len(values)}")
     except ValueError:
-        raise InputError(f"--temperatures must be FIRST:LAST:COUNT, e.g. 0.01:0.5:50, got {text!r}") from None
-    if not (np.isfinite(first) and np.isfinite(last) and 0 < first <= last <= 100 and 1 <= count <= 10000):
-        raise InputError(f"--temperatures needs 0 < FIRST <= LAST <= 100 and 1..10000 values, got {text!r}")
-    return np.linspace(first, last, count)
+        raise InputError(f"--temperatures must be {usage}, got {text!r}") from None
+    if not np.all(np.isfinite(values) & (values > 0) & (values <= 100)):
+        raise InputError(f"--temperatures must all be finite, > 0 and <= 100 (k_B T in eps_LL), got {text!r}")
+    return values
 
 
 def leaders(p_row: np.ndarray, k: int = 2) -> list[tuple[int, float]]:

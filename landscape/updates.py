@@ -20,6 +20,8 @@ import contextlib
 import datetime as _dt
 import fcntl
 import os
+import socket
+import sys
 import time
 
 import numpy as np
@@ -36,21 +38,57 @@ class Conflict(InputError):
 
 
 def lock_path(path: str) -> str:
-    folder, name = os.path.split(os.path.abspath(path))
+    """The lock file of the catalogue at `path`: beside the real file, so that a command given a
+    symbolic link and one given its target take the same lock."""
+    folder, name = os.path.split(os.path.realpath(path))
     return os.path.join(folder, f".{name}.lock")
 
 
-@contextlib.contextmanager
-def locked(path: str):
-    """Hold the exclusive lock of the catalogue at `path` (waits for other holders)."""
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd = os.open(lock_path(path), os.O_RDWR | os.O_CREAT, 0o666)
+def _holder(fd: int) -> str:
+    """Who holds the lock, from what its holder wrote into the lock file ('pid 123 on host')."""
     try:
-        fcntl.flock(fd, fcntl.LOCK_EX)
+        text = os.pread(fd, 200, 0).decode("utf-8", "replace").strip()
+    except OSError:
+        text = ""
+    return text or "another command"
+
+
+@contextlib.contextmanager
+def locked(path: str, notify=None):
+    """Hold the exclusive lock of the catalogue at `path`, waiting for another holder; while it
+    waits, notify(message) is called once (default: the message goes to stderr)."""
+    real = os.path.realpath(path)
+    os.makedirs(os.path.dirname(real), exist_ok=True)
+    fd = os.open(lock_path(real), os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            message = f"waiting for {_holder(fd)}, which is writing {path}"
+            (notify or (lambda m: print(m, file=sys.stderr, flush=True)))(message)
+            fcntl.flock(fd, fcntl.LOCK_EX)
+        with contextlib.suppress(OSError):
+            os.ftruncate(fd, 0)
+            os.pwrite(fd, f"pid {os.getpid()} on {socket.gethostname()}".encode(), 0)
         yield
     finally:
         os.close(fd)   # closing releases the lock
+
+
+def check_writable(path: str) -> None:
+    """Refuse, before any work is done, a catalogue that a rewrite would damage: one without
+    write permission (even for root: its owner made it read-only), and one with other hard links
+    (the rename would split it from them).  A symbolic link is fine: the real file is rewritten."""
+    real = os.path.realpath(path)
+    try:
+        st = os.stat(real)
+    except FileNotFoundError:
+        return
+    if not st.st_mode & 0o222 or not os.access(real, os.W_OK):
+        raise InputError(f"{path} is read-only; make it writable (chmod u+w) or copy it first")
+    if st.st_nlink > 1:
+        raise InputError(f"{path} has {st.st_nlink} hard links; rewriting it would split it from the "
+                         f"others; copy it first (cp {path} NEW.h5)")
 
 
 def side_file(path: str) -> str:
@@ -59,20 +97,32 @@ def side_file(path: str) -> str:
     return f"{stem}.unmerged-{stamp}-{os.getpid()}.h5"
 
 
-def update_catalog(path: str, merge, computed: Catalog) -> Catalog | None:
+def update_catalog(path: str, merge, computed: Catalog, check_parameters: bool = True) -> Catalog | None:
     """Under the lock: current = the file now (None if absent); write merge(current) unless it
     returns None (nothing to change; the file is left untouched).  Returns what was written.
-    On Conflict, `computed` (the caller's catalogue holding its result) goes to a side file."""
-    with locked(path):
-        current = read_catalog(path) if os.path.exists(path) else None
+    check_parameters: the file must still hold a catalogue of the potential and growth settings
+    `computed` has (another file may have been moved there meanwhile).  On Conflict, `computed`
+    (the caller's catalogue holding its result) goes to a side file.  A symbolic link is followed:
+    the real file is locked and rewritten, and its permissions are kept."""
+    real = os.path.realpath(path)
+    with locked(real):
+        current = read_catalog(real) if os.path.exists(real) else None
         try:
+            try:
+                check_writable(real)
+            except InputError as exc:
+                raise Conflict(str(exc)) from None
+            if check_parameters and current is not None and (current.potential != computed.potential
+                                                             or current.settings != computed.settings):
+                raise Conflict(f"{path} holds a catalogue of other parameters ({current.potential}) now; "
+                               f"it was replaced while this command ran")
             new = merge(current)
         except Conflict as exc:
             side = side_file(path)
             write_catalog(computed, side)
             raise Conflict(f"{exc}; the computed result is kept in {side}") from None
         if new is not None:
-            write_catalog(new, path)
+            write_catalog(new, real)
         return new
 
 
@@ -123,21 +173,25 @@ def merge_completeness(path: str, results: list):
     """A merge adding completeness results (enumerate.completeness.CompositionCheck).  Minima
     another writer added meanwhile are not added twice; each record joins its history unless it
     is there already (a build's checkpoint wrote the composition after its check).  None (file
-    untouched) when there was nothing to add."""
+    untouched) when there was nothing to add.  merge.added lists the (key, minimum) pairs the
+    last call really added."""
     def merge(current):
         changed = False
+        merge.added = []
         for key, record, minima in ((r.key, r.record, r.new_minima) for r in results):
             entry = _entry(current, path, key)
             index = MinimaIndex.of(entry.all_minima(), current.settings)
             fresh = [m for m in minima if index.add(m)[1]]
             if fresh:
                 add_minima(current, key, fresh)
+                merge.added += [(key, m) for m in fresh]
             if record not in entry.completeness_history:
                 entry.record_completeness(record)
             elif not fresh:
                 continue
             changed = True
         return current if changed else None
+    merge.added = []
     return merge
 
 
@@ -203,7 +257,7 @@ class Checkpoints:
         if time.perf_counter() - self.last < self.SECONDS:
             return
         merge = chain(merge_build(self.out, catalog, fresh=self.fresh), merge_completeness(self.out, self.checks))
-        update_catalog(self.out, merge, computed=catalog)
+        update_catalog(self.out, merge, computed=catalog, check_parameters=False)
         self.fresh = False           # the file now holds this build's compositions
         self.last = time.perf_counter()
         self.writes += 1

@@ -15,6 +15,7 @@ import importlib
 import os
 import signal
 import sys
+from concurrent.futures.process import BrokenProcessPool
 
 from landscape import __version__
 from landscape.errors import InputError
@@ -53,8 +54,26 @@ class Terminated(BaseException):
     """SIGTERM, raised in the main thread so that cleanup runs as for Ctrl-C."""
 
 
+# every SIGINT / SIGTERM the command received: one raised inside a library's cleanup callback
+# (a weakref finaliser of h5py, say) is printed as 'Exception ignored' and swallowed, and the
+# command would finish as if it had not come; main() still answers it
+_received: list[int] = []
+
+
 def _terminate(signum, frame):
+    _received.append(signum)
     raise Terminated()
+
+
+def _interrupt(signum, frame):
+    _received.append(signum)
+    raise KeyboardInterrupt()
+
+
+_INTERRUPTED = ("clusters: interrupted; every catalogue holds only completed writes "
+                "(a build keeps its checkpoints)")
+_TERMINATED = ("clusters: terminated; every catalogue holds only completed writes "
+               "(a build keeps its checkpoints)")
 
 
 def command_module(name: str):
@@ -76,9 +95,16 @@ def build_parser(commands=None) -> Parser:
     return parser
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: list[str] | None = None, restore_signals: bool = True) -> int:
+    """Run one command; returns the exit status.  restore_signals=False leaves this module's
+    SIGINT and SIGTERM handlers in place (console_main blocks both before it exits)."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    previous = signal.signal(signal.SIGTERM, _terminate) if _main_thread() else None
+    previous = {}
+    if _main_thread():
+        _received.clear()
+        previous = {signal.SIGTERM: signal.signal(signal.SIGTERM, _terminate)}
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            previous[signal.SIGINT] = signal.signal(signal.SIGINT, _interrupt)
     try:
         command = next((a for a in argv if not a.startswith("-")), None)
         parser = build_parser([command] if command in COMMANDS else [])
@@ -90,15 +116,18 @@ def main(argv: list[str] | None = None) -> int:
             parser.print_help()
             return 0
         _resolve_catalogs(args)
-        return args.run(args)
+        code = args.run(args)
+        if _received:      # a signal some library swallowed: the work is done, but it was asked to stop
+            return _answer_signal(_received[-1])
+        return code
     except InputError as exc:
         print(f"clusters: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("clusters: interrupted; every catalogue holds only completed writes (a build keeps its checkpoints)", file=sys.stderr)
+        print(_INTERRUPTED, file=sys.stderr)
         return 130
     except Terminated:
-        print("clusters: terminated; every catalogue holds only completed writes (a build keeps its checkpoints)", file=sys.stderr)
+        print(_TERMINATED, file=sys.stderr)
         return 143
     except BrokenPipeError:
         # the reader went away (| head): stop quietly, and keep Python from complaining at exit
@@ -110,11 +139,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"clusters: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
     except Exception as exc:
-        if _caused_by(exc, KeyboardInterrupt):
-            # Ctrl-C inside a library that wraps what it catches (numba's compiler, h5py's callbacks)
-            print("clusters: interrupted; every catalogue holds only completed writes (a build keeps its checkpoints)",
-                  file=sys.stderr)
-            return 130
+        if _caused_by(exc, KeyboardInterrupt) or _caused_by(exc, Terminated):
+            # a signal inside a library that wraps what it catches (numba's compiler, h5py's callbacks)
+            return _answer_signal(signal.SIGTERM if _caused_by(exc, Terminated) else signal.SIGINT)
+        if _caused_by(exc, BrokenProcessPool):
+            print("clusters: error: a worker process died (killed by a signal, or out of memory); "
+                  "every catalogue holds only completed writes", file=sys.stderr)
+            return 1
         # a bug, not bad input: one line, and the full traceback with CLUSTERS_DEBUG=1
         if os.environ.get("CLUSTERS_DEBUG"):
             raise
@@ -122,8 +153,14 @@ def main(argv: list[str] | None = None) -> int:
               f"{type(exc).__name__}: {exc}", file=sys.stderr)
         return 1
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        if restore_signals:
+            for s, handler in previous.items():
+                signal.signal(s, handler)
+
+
+def _answer_signal(signum: int) -> int:
+    print(_TERMINATED if signum == signal.SIGTERM else _INTERRUPTED, file=sys.stderr)
+    return 143 if signum == signal.SIGTERM else 130
 
 
 # commands that write into the catalogue they are given (identify only with --add)
@@ -133,12 +170,15 @@ WRITERS = {"complete", "sample", "connect"}
 def _resolve_catalogs(args) -> None:
     """Catalogue arguments naming a shipped catalogue (clusters counts lj12-6_jkr) become its file."""
     from landscape.catalog import resolve_catalog
+    from landscape.updates import check_writable
 
     write = args.command in WRITERS or getattr(args, "add", False) is True
     for attr in ("catalog", "catalog_a", "catalog_b"):
         value = getattr(args, attr, None)
         if isinstance(value, str) and value:
             setattr(args, attr, resolve_catalog(value, write=write))
+            if write:
+                check_writable(value)   # before the work, not after it
 
 
 def _caused_by(exc: BaseException, kind: type) -> bool:
@@ -152,13 +192,22 @@ def _caused_by(exc: BaseException, kind: type) -> bool:
 
 
 def console_main() -> None:
-    """The `clusters` executable: main(), then exit with its status.  After Ctrl-C or SIGTERM the
-    process leaves at once (the workers are already stopped and every write completed): the
-    interpreter's own shutdown could otherwise turn the handled interrupt into a death by SIGINT."""
-    code = main()
-    if code in (130, 143):
+    """The `clusters` executable: main(), then exit with its status.  Once main() has returned,
+    SIGINT and SIGTERM are blocked, so that a signal arriving while the process leaves can neither
+    kill it without a word nor change its status; after Ctrl-C or SIGTERM the process leaves at
+    once (the workers are stopped and every write completed), as the interpreter's own shutdown
+    could otherwise turn the handled interrupt into a death by SIGINT."""
+    try:
+        code = main(restore_signals=False)
+    except (KeyboardInterrupt, Terminated) as exc:   # arrived between main's return and the block
+        code = _answer_signal(signal.SIGTERM if isinstance(exc, Terminated) else signal.SIGINT)
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    try:
         sys.stdout.flush()
         sys.stderr.flush()
+    except BrokenPipeError:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    if code in (130, 143):
         os._exit(code)
     sys.exit(code)
 

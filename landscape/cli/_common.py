@@ -64,7 +64,12 @@ def workers(args) -> int:
     w = getattr(args, "workers", None)
     if w is not None and w < 1:
         raise InputError(f"--workers must be at least 1, got {w}")
-    return w or default_workers()
+    cores = default_workers()
+    if w is not None and w > cores and not getattr(args, "scheduler", None):
+        # more processes than cores only add forks and memory (the result is the same)
+        print(f"note: --workers {w} is more than the {cores} cores here; using {cores}", file=sys.stderr)
+        return cores
+    return w or cores
 
 
 def add_seed(p, default: int = 0):

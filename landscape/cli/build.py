@@ -44,7 +44,7 @@ def run(args) -> int:
     from landscape.errors import InputError
     from landscape.potential import Potential, parse_cutoff, parse_exponents
     from landscape.settings import GrowthSettings
-    from landscape.updates import chain, merge_build, merge_completeness, update_catalog
+    from landscape.updates import chain, check_writable, merge_build, merge_completeness, update_catalog
 
     m, n = parse_exponents(args.potential)
     potential = Potential(m, n, args.mixing, args.ratio, parse_cutoff(args.cutoff))
@@ -77,6 +77,8 @@ def run(args) -> int:
     plan = planned(nmax, compositions)
     held = sum(k in reuse.entries for k in plan) if reuse is not None else 0
     unchecked = sum(1 for k in plan if k in reuse.entries and not reuse.entries[k].completeness) if held else 0
+    if held < len(plan) or args.fresh or (complete and unchecked):
+        check_writable(out)      # before the work, not after it
     if 0 < held < len(plan) or (complete and unchecked):
         print(f"resuming: {out} already holds {held} of the {len(plan)} compositions planned"
               + (f", {unchecked} of them not yet checked" if complete and unchecked else "")
@@ -98,7 +100,7 @@ def run(args) -> int:
     # the grown compositions the file lacks, then every check's record and minima for those it
     # holds (reused, or written by a checkpoint before their check); a record already there is not repeated
     merges = [merge_build(out, catalog, fresh=args.fresh and not checkpoints.writes), merge_completeness(out, checks)]
-    written = update_catalog(out, chain(*merges), computed=catalog)
+    written = update_catalog(out, chain(*merges), computed=catalog, check_parameters=False)  # merge_build checks
     if written is None and checkpoints.writes:
         written = read_catalog(out)              # the last checkpoint wrote everything
     elapsed = time.perf_counter() - start

@@ -24,9 +24,10 @@ def run(args) -> int:
     from landscape.compare import compare_entries, rank_by_distance
     from landscape.contacts import contact_names
     from landscape.composition import composition_name
-    from landscape.coordinates import read_coordinates
+    from landscape.coordinates import check_scale, read_coordinates
     from landscape.errors import InputError
 
+    check_scale(args.scale)
     if not (math.isfinite(args.threshold) and args.threshold > 0):
         raise InputError(f"--threshold must be a positive finite Delta R in sigma_LL, got {args.threshold}")
     a = read_catalog(args.catalog_a)

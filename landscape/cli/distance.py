@@ -15,8 +15,10 @@ def run(args) -> int:
     from landscape.addresses import resolve_cluster
     from landscape.catalog import read_catalog
     from landscape.distance import align
+    from landscape.coordinates import check_scale
     from landscape.identify import units_hint
 
+    check_scale(args.scale)
     pa, sa, la = resolve_cluster(args.a, args.scale)
     pb, sb, lb = resolve_cluster(args.b, args.scale)
     al = align(pa, sa, pb, sb)

@@ -40,8 +40,13 @@ def run(args) -> int:
     if found and args.add:
         from enumerate.completeness import CompositionCheck
         checks = [CompositionCheck(key, {"found_by": "identify", "steps_total": 0}, [c]) for key, c in found]
-        update_catalog(args.catalog, merge_completeness(args.catalog, checks), computed=catalog)
-        print(f"added {len(found)} MS clusters to {args.catalog} (found_by = identify)")
+        merge = merge_completeness(args.catalog, checks)
+        update_catalog(args.catalog, merge, computed=catalog)
+        if merge.added:
+            print(f"added {len(merge.added)} MS clusters to {args.catalog} (found_by = identify)")
+        if len(merge.added) < len(found):
+            print(f"{len(found) - len(merge.added)} of them the catalogue holds already (another "
+                  f"command added them meanwhile, or two frames are one cluster): nothing to add for those")
     elif found:
         print(f"{len(found)} MS clusters are not in the catalogue: --add adds them")
     return 0

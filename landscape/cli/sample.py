@@ -72,7 +72,7 @@ def run(args) -> int:
     if not 1 <= args.runs <= 10**9:
         raise InputError(f"--runs must be in [1, 1e9], got {args.runs}")
     s = seed(args)
-    name = args.name or f"{args.protocol}-seed{s}-runs{args.runs}"
+    name = f"{args.protocol}-seed{s}-runs{args.runs}" if args.name is None else args.name
     check_sample_name(entry, name)
     n_workers = workers(args)
     pot, growth = catalog.potential, catalog.settings

@@ -10,7 +10,8 @@ def add_arguments(p):
     p.add_argument("catalog", help="catalogue file (.h5)")
     p.add_argument("--composition", required=True, help="the composition, e.g. 3S3L")
     p.add_argument("--temperatures", default="0.01:0.5:50",
-                   help="FIRST:LAST:COUNT, k_B T in eps_LL, all > 0 (default 0.01:0.5:50)")
+                   help="FIRST:LAST:COUNT, one value or a comma list; k_B T in eps_LL, each in (0, 100] "
+                        "(default 0.01:0.5:50)")
     p.add_argument("--format", default="table", choices=["table", "json", "csv"], help="output format (default table)")
 
 

@@ -104,3 +104,27 @@ def test_an_interrupted_build_resumes(tmp_path, capsys, monkeypatch):
     a, b = read_catalog(out), read_catalog(fresh)
     for key, ea in b.entries.items():
         assert [c.certificate for c in ea.clusters] == [c.certificate for c in a.entries[key].clusters]
+
+
+def _double(x):
+    return 2 * x
+
+
+def test_streaming_takes_tasks_only_as_workers_free_up():
+    from landscape.parallel import stream_tasks
+    drawn = []
+
+    def tasks():
+        k = 0
+        while True:            # endless: a list of them could never be made
+            drawn.append(k)
+            yield k
+            k += 1
+
+    out = []
+    for r in stream_tasks(_double, tasks(), workers=2):
+        out.append(r)
+        if len(out) == 50:
+            break
+    assert out == [2 * k for k in range(50)]
+    assert len(drawn) <= 50 + 4 * 2     # no more in flight than the window of 4 chunks per worker

@@ -97,8 +97,8 @@ def test_commands_and_bad_input(landscape_12_6, catalog_12_6, tmp_path, capsys):
     assert main(["kinetics", path, "--composition", "3S3L", "--rate", "0.1", "--t0", "0.2"]) == 0
     assert "p_after_cooling" in capsys.readouterr().out
     for argv, message in [(["kinetics", bare, "--composition", "3S3L"], "clusters connect"),
-                          (["thermo", path, "--composition", "3S3L", "--temperatures", "0:0.3:3"], "0 < FIRST"),
-                          (["thermo", path, "--composition", "3S3L", "--temperatures=-1:0.3:3"], "0 < FIRST"),
+                          (["thermo", path, "--composition", "3S3L", "--temperatures", "0:0.3:3"], "> 0 and <= 100"),
+                          (["thermo", path, "--composition", "3S3L", "--temperatures=-1:0.3:3"], "> 0 and <= 100"),
                           (["kinetics", path, "--composition", "3S3L", "--t0", "-0.1"], "t0"),
                           (["kinetics", path, "--composition", "3S3L", "--t0", "nan"], "t0"),
                           (["explain", path, "--composition", "3S3L", "--sample", "nope"], "no sample")]:
