@@ -28,7 +28,7 @@ from landscape.minima_index import MinimaIndex
 from landscape.minimize import quench
 from landscape.parallel import Pool
 from landscape.potential import Potential
-from landscape.settings import GrowthSettings, HoppingSettings
+from landscape.settings import GrowthSettings, HoppingSettings, child_rng
 
 
 @dataclass(frozen=True)
@@ -103,8 +103,7 @@ def run_chain(task: ChainTask) -> ChainResult:
     not catalogued, a graph key not met yet) are classified here and accepted or rejected with
     the same draws."""
     hopping, classifier = task.hopping, task.classifier
-    seed_seq = np.random.SeedSequence(hopping.seed).spawn(hopping.chains)[task.chain]
-    rng = np.random.default_rng(seed_seq)
+    rng = child_rng(hopping.seed, task.chain)
     species = np.asarray(task.species, dtype=np.int64)
     known = classifier.known()
     m = classifier.minimiser

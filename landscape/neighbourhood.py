@@ -47,6 +47,7 @@ from landscape.classify import FRAGMENTED, KNOWN, NEW, Classifier, minimum_key
 from landscape.composition import species_array
 from landscape.hessian import hessian
 from landscape.minima_index import MinimaIndex
+from landscape.settings import child_rng
 
 BLOCK_MINIMA = 40
 
@@ -117,7 +118,7 @@ def mode_displacements(minima: np.ndarray, species: np.ndarray, tables: tuple, a
 
 def block_rng(task: NeighbourhoodBlock) -> np.random.Generator:
     """The block's own random stream: SeedSequence(seed).spawn(n_blocks)[block]."""
-    return np.random.default_rng(np.random.SeedSequence(task.seed).spawn(task.n_blocks)[task.block])
+    return child_rng(task.seed, task.block)
 
 
 def survey_block(task: NeighbourhoodBlock) -> NeighbourhoodResult:

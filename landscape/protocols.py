@@ -29,9 +29,10 @@ from landscape.errors import InputError
 from landscape.parallel import stream_tasks
 from landscape.potential import Potential
 from landscape.sampling import Tally, box_side
-from landscape.settings import CoolingSettings, EquilibriumSettings, GrowthSettings, InsertionSettings, check_seed
+from landscape.settings import CoolingSettings, EquilibriumSettings, GrowthSettings, InsertionSettings, check_seed, child_rng
 
 BLOCK = 250
+MAX_RUNS = 10**7     # the per-run seeds are held in memory (8 bytes a run)
 
 
 def all_orders(n_s: int, n_l: int) -> list[str]:
@@ -100,26 +101,34 @@ def sample_protocol(entry: CompositionEntry, potential: Potential, settings: Gro
     settings: the catalogue's GrowthSettings.  progress(k): k more runs done."""
     check_seed(seed)
     check_time_step(potential, protocol.dt)
+    if runs > MAX_RUNS:
+        raise InputError(f"--runs must be in [1, {MAX_RUNS:,}] for an MD protocol (each run is a "
+                         f"simulation), got {runs}")
     seeds = run_seeds(seed, runs)
-    orders = np.zeros((runs, entry.n), dtype=np.int64)
+    random_order = isinstance(protocol, InsertionSettings) and protocol.order.lower() == "random"
     if isinstance(protocol, InsertionSettings):
         name_of_protocol, boundary = "insertion", "closed"
-        if protocol.order.lower() == "random":
-            rng = np.random.default_rng(np.random.SeedSequence(seed).spawn(1)[0])
-            base = species_array(entry.n_s, entry.n_l)
-            orders = np.array([rng.permutation(base) for _ in range(runs)]).reshape(runs, entry.n)
-        else:
-            orders[:] = _order_array(protocol.order, entry.n_s, entry.n_l)
+        fixed = None if random_order else _order_array(protocol.order, entry.n_s, entry.n_l)
     elif isinstance(protocol, CoolingSettings):
         name_of_protocol, boundary = "cooling", protocol.boundary
+        fixed = np.zeros(entry.n, dtype=np.int64)
     else:
         raise InputError(f"unknown protocol settings {protocol!r}")
     classifier = Classifier.for_entry(entry, potential, settings)
     species = species_array(entry.n_s, entry.n_l)
-    tasks = [ProtocolBlock(classifier, species, seeds[b:b + BLOCK], orders[b:b + BLOCK], protocol)
-             for b in range(0, runs, BLOCK)]
+    rng = child_rng(seed, 0)
+
+    def tasks():
+        """The blocks, made as they are taken; random orders are drawn run after run from one
+        stream, so they do not depend on the block size or the workers."""
+        for b in range(0, runs, BLOCK):
+            n = min(BLOCK, runs - b)
+            orders = (np.array([rng.permutation(species) for _ in range(n)]).reshape(n, entry.n) if random_order
+                      else np.tile(fixed, (n, 1)))
+            yield ProtocolBlock(classifier, species, seeds[b:b + n], orders, protocol)
+
     total = Tally(len(entry.clusters))
-    for tally in stream_tasks(protocol_block, tasks, workers,
+    for tally in stream_tasks(protocol_block, tasks(), workers,
                            progress=(lambda t: progress(BLOCK)) if progress else None):
         total.merge(tally)
     recorded = {k: v for k, v in protocol.as_dict().items() if k not in ("boundary", "order")}

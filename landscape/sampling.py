@@ -28,7 +28,7 @@ from landscape.composition import species_array
 from landscape.errors import InputError
 from landscape.parallel import stream_tasks
 from landscape.potential import Potential
-from landscape.settings import GrowthSettings, HoppingSettings, QuenchSettings, check_seed
+from landscape.settings import GrowthSettings, HoppingSettings, QuenchSettings, check_seed, child_rng
 
 BLOCK = 500
 PROTOCOLS = ("quench", "basin-hopping")
@@ -114,7 +114,7 @@ class QuenchBlock:
 
 def block_starts(task: QuenchBlock) -> np.ndarray:
     """The block's uniform random starts (runs, 2N), drawn from its own seed."""
-    rng = np.random.default_rng(np.random.SeedSequence(task.seed).spawn(task.n_blocks)[task.block])
+    rng = child_rng(task.seed, task.block)
     side = box_side(task.species, task.classifier.potential, task.quench.packing)
     return rng.uniform(0.0, side, (task.runs, 2 * task.species.shape[0]))
 

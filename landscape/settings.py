@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+
+import numpy as np
 from dataclasses import asdict, dataclass, fields
 
 from landscape.errors import InputError
@@ -63,6 +65,13 @@ def check_seed(seed) -> int:
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= SEED_MAX:
         raise InputError(f"seed must be an integer in [0, 2^63 - 1], got {seed!r}")
     return seed
+
+
+def child_rng(seed: int, k: int) -> np.random.Generator:
+    """The k-th independent random stream of `seed`: the stream SeedSequence(seed).spawn(K)[k]
+    gives for any K > k, made without spawning the K - 1 others (a sample of 10^9 runs has
+    2 million blocks)."""
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(k,)))
 
 
 class _Settings:

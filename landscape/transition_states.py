@@ -42,7 +42,7 @@ from landscape.minimize import minimize
 from landscape.network import connected_components
 from landscape.parallel import Pool
 from landscape.saddle import CONVERGED, follow_mode, nudged_elastic_band, projected_modes, search_batch
-from landscape.settings import ConnectSettings
+from landscape.settings import ConnectSettings, child_rng
 
 
 
@@ -208,7 +208,7 @@ def search_from_minimum(task: SearchTask) -> SearchResult:
             starts.append(x + s.push * sign * vectors[:, k])
             directions.append(sign * vectors[:, k])
             kinds.append("mode")
-    rng = np.random.default_rng(np.random.SeedSequence(s.seed).spawn(task.n_minima)[task.minimum])
+    rng = child_rng(s.seed, task.minimum)
     for _ in range(s.perturbations):
         starts.append(x + rng.normal(0.0, s.perturbation_size, x.shape))
         directions.append(rng.normal(0.0, 1.0, x.shape))

@@ -100,3 +100,10 @@ def test_connect_lengths_follow_the_well():
         assert math.isclose(getattr(scaled, name), getattr(s, name) * ratio)
     assert scaled.max_iterations == round(s.max_iterations / ratio) > s.max_iterations
     assert (scaled.perturbations, scaled.images, scaled.seed) == (s.perturbations, s.images, s.seed)
+
+
+def test_child_rng_is_the_spawned_stream_without_spawning_the_others():
+    from landscape.settings import child_rng
+    for seed, k, n in [(0, 0, 1), (7, 42, 100), (2**63 - 1, 999, 1000)]:
+        spawned = np.random.default_rng(np.random.SeedSequence(seed).spawn(n)[k])
+        assert np.array_equal(child_rng(seed, k).integers(0, 2**62, 8), spawned.integers(0, 2**62, 8))

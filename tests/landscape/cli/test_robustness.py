@@ -79,6 +79,7 @@ def test_seeds_outside_numpys_range(capsys, small, seed, command):
     (["sample", "{c}", "--protocol", "quench", "--composition", "2S2L", "--name", "."], "not allowed"),
     (["sample", "{c}", "--protocol", "quench", "--composition", "2S2L", "--runs", str(10**12)], "--runs"),
     (["sample", "{c}", "--protocol", "cooling", "--composition", "2S2L", "--dt", "0.2"], "--dt"),
+    (["sample", "{c}", "--protocol", "cooling", "--composition", "2S2L", "--runs", str(10**8)], "MD protocol"),
     (["sample", "{c}", "--protocol", "basin-hopping", "--composition", "2S2L", "--runs", str(10**12)], "--runs"),
     (["complete", "{c}", "--steps", str(10**12)], "steps"),
     (["build", "--potential", "1e9,6", "--out", "{d}/x.h5"], "exponent"),
