@@ -12,9 +12,9 @@ import argparse
 import os
 import time
 
-from landscape.basin import hop
+from landscape.sampling.basin import hop
 from landscape.settings import HoppingSettings
-from landscape.catalog import read_catalog
+from landscape.storage.hdf5 import read_catalog
 
 
 def main():

@@ -18,7 +18,7 @@ import sys
 import tempfile
 import time
 
-from landscape.catalog import read_catalog
+from landscape.storage.hdf5 import read_catalog
 
 
 def run_build(potential: str, mixing: str, workers: int, out: str, cache: str, nmax: int = 7,

@@ -41,9 +41,9 @@ from dataclasses import dataclass
 from enumerate.completeness import run_completeness
 from enumerate.grow import grow
 from landscape.cli._common import amplitudes
-from landscape.composition import composition_name
-from landscape.minima_index import MinimaIndex
-from landscape.potential import Potential, parse_exponents
+from landscape.model.composition import composition_name
+from landscape.identity.minima_index import MinimaIndex
+from landscape.potentials.pair import Potential, parse_exponents
 from landscape.settings import GrowthSettings, HoppingSettings, SurveySettings
 
 
@@ -215,7 +215,7 @@ def main():
 def compare_with(path: str, grown, n: int, reference: MinimaIndex) -> None:
     """Which reference minima the catalogue at `path` holds at size n, and which minima it holds
     beyond the grown catalogue that no run found (the catalogue's same-minimum rule)."""
-    from landscape.catalog import read_catalog
+    from landscape.storage.hdf5 import read_catalog
     other = read_catalog(path)
     grown_index = MinimaIndex.of([c for e in grown.at(n) for c in e.all_minima()], grown.settings)
     extra = [c for e in other.at(n) for c in e.all_minima() if grown_index.add(c)[1]]

@@ -30,12 +30,12 @@ import numpy as np
 from numba import njit
 
 from enumerate.completeness import plan_checks, run_completeness, run_search
-from landscape.basin import ChainTask
-from landscape.catalog import read_catalog
-from landscape.minimize import quench
-from landscape.neighbourhood import NeighbourhoodBlock, block_rng, displaced_copies
+from landscape.sampling.basin import ChainTask
+from landscape.storage.hdf5 import read_catalog
+from landscape.optimisation.minimize import quench
+from enumerate.neighbourhood import NeighbourhoodBlock, block_rng, displaced_copies
 from landscape.parallel import Pool
-from landscape.sampling import block_starts
+from landscape.sampling.quench import block_starts
 from landscape.settings import HoppingSettings, SurveySettings
 
 SHIPPED = os.path.join(os.path.dirname(__file__), "..", "catalogs", "lj12-6_jkr.h5")

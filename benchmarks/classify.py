@@ -17,10 +17,10 @@ import time
 
 import numpy as np
 
-from landscape.catalog import read_catalog
-from landscape.classify import LABELS, Classifier
-from landscape.composition import species_array
-from landscape.sampling import BLOCK, box_side
+from landscape.storage.hdf5 import read_catalog
+from landscape.optimisation.classify import LABELS, Classifier
+from landscape.model.composition import species_array
+from landscape.sampling.quench import BLOCK, box_side
 
 
 def compare(catalog, key, runs):

@@ -12,10 +12,10 @@ import os
 import time
 
 from enumerate.grow import grow
-from landscape.catalog import read_catalog
-from landscape.potential import Potential
+from landscape.storage.hdf5 import read_catalog
+from landscape.potentials.pair import Potential
 from landscape.settings import ConnectSettings
-from landscape.transition_states import connect
+from landscape.transitions.connect import connect
 
 
 def main():
@@ -38,9 +38,9 @@ def main():
         t = time.perf_counter()
         results = connect(catalog, entries, ConnectSettings(), workers=args.workers)
         wall = time.perf_counter() - t
-        searches = sum(r.stats["starts"] + r.stats["double_ended_tried"] for r in results)
+        searches = sum(r.stats.starts + r.stats.double_ended_tried for r in results)
         rows.append((label, len(entries), sum(len(r.transition_states) for r in results), searches, wall,
-                     sum(r.stats["components"] > 1 for r in results)))
+                     sum(r.stats.components > 1 for r in results)))
     print(f"# clusters connect, LJ(12,6) jkr, default settings, {args.workers} workers, {os.cpu_count()} cores")
     print(f"{'sizes':<8} {'comps':>5} {'TS':>6} {'searches':>9} {'wall s':>7} {'searches/s':>10} {'not connected':>13}")
     for label, comps, ts, searches, wall, apart in rows:

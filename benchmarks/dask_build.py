@@ -19,7 +19,7 @@ import numpy as np
 def main():
     from distributed import LocalCluster
 
-    from landscape.catalog import read_catalog
+    from landscape.storage.hdf5 import read_catalog
     from landscape.cli import main as clusters
     from landscape.parallel import use_scheduler
 

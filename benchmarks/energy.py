@@ -16,9 +16,9 @@ import time
 import numpy as np
 from numba import njit
 
-from landscape.energy import energy_gradient
-from landscape.batch_minimize import quench_batch
-from landscape.potential import Potential, parse_exponents
+from landscape.potentials.energy import energy_gradient
+from landscape.optimisation.batch_minimize import quench_batch
+from landscape.potentials.pair import Potential, parse_exponents
 from landscape.settings import MinimiserSettings
 
 

@@ -16,7 +16,7 @@ import time
 
 import landscape
 from enumerate.grow import grow
-from landscape.potential import Potential, parse_exponents
+from landscape.potentials.pair import Potential, parse_exponents
 from landscape.settings import GrowthSettings
 
 

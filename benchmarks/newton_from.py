@@ -21,9 +21,9 @@ import time
 
 import numpy as np
 
-from landscape.batch_minimize import quench_batch
-from landscape.catalog import read_catalog
-from landscape.sampling import box_side
+from landscape.optimisation.batch_minimize import quench_batch
+from landscape.storage.hdf5 import read_catalog
+from landscape.sampling.quench import box_side
 from landscape.settings import HoppingSettings, MinimiserSettings, SurveySettings
 
 CATALOGS = os.path.join(os.path.dirname(__file__), "..", "catalogs")

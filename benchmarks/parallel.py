@@ -28,12 +28,12 @@ import time
 
 from enumerate.completeness import run_completeness
 from enumerate.grow import grow
-from landscape.catalog import read_catalog, write_catalog
-from landscape.protocols import sample_equilibrium, sample_protocol
-from landscape.sampling import hopping_for_runs, sample_basin_hopping, sample_quench
+from landscape.storage.hdf5 import read_catalog, write_catalog
+from landscape.sampling.protocols import sample_equilibrium, sample_protocol
+from landscape.sampling.quench import hopping_for_runs, sample_basin_hopping, sample_quench
 from landscape.settings import (ConnectSettings, CoolingSettings, EquilibriumSettings, GrowthSettings,
                                 HoppingSettings, QuenchSettings, SurveySettings)
-from landscape.transition_states import connect
+from landscape.transitions.connect import connect
 
 SHIPPED = os.path.join(os.path.dirname(__file__), "..", "catalogs", "lj12-6_jkr.h5")
 

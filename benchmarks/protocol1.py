@@ -7,9 +7,9 @@ from __future__ import annotations
 import argparse
 import time
 
-from landscape.catalog import read_catalog
-from landscape.potential import Potential, parse_exponents
-from landscape.protocols import sample_protocol
+from landscape.storage.hdf5 import read_catalog
+from landscape.potentials.pair import Potential, parse_exponents
+from landscape.sampling.protocols import sample_protocol
 from landscape.settings import CoolingSettings
 
 

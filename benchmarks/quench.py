@@ -2,7 +2,7 @@
 
     python benchmarks/quench.py [--runs 20000] [--potential 12,6]
 
-'kernel' times landscape.minimize.quench_batch alone (L-BFGS + Newton to
+'kernel' times landscape.optimisation.minimize.quench_batch alone (L-BFGS + Newton to
 max|grad| < 1e-10, L-BFGS handing over at 1e-6 as the catalogue's minimiser does;
 benchmarks/newton_from.py times the completeness check's handover), 'sample' the whole quench protocol with classification
 (clusters sample --protocol quench), after a 500-run warm-up sample that loads the
@@ -21,12 +21,12 @@ import time
 
 import numpy as np
 
-from landscape.catalog import read_catalog
-from landscape.classify import LABELS
-from landscape.composition import species_array
-from landscape.batch_minimize import quench_batch
-from landscape.potential import Potential, parse_exponents
-from landscape.sampling import box_side, sample_quench
+from landscape.storage.hdf5 import read_catalog
+from landscape.optimisation.classify import LABELS
+from landscape.model.composition import species_array
+from landscape.optimisation.batch_minimize import quench_batch
+from landscape.potentials.pair import Potential, parse_exponents
+from landscape.sampling.quench import box_side, sample_quench
 from landscape.settings import MinimiserSettings
 
 NEWTON_FROM = MinimiserSettings.newton_from     # the catalogue's minimiser, every sample's

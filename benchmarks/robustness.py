@@ -35,7 +35,7 @@ import time
 import h5py
 import numpy as np
 
-from landscape.catalog import read_catalog
+from landscape.storage.hdf5 import read_catalog
 
 CLI = [sys.executable, "-m", "landscape.cli"]
 
@@ -78,8 +78,14 @@ def outcome(**counts):
     return {f: counts.get(f.replace("-", "_"), 0) for f in FIELDS}
 
 
+def _as_from_a_terminal():
+    """Background jobs of a shell start with SIGINT ignored; the cases send SIGINT as Ctrl-C would."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def start(argv, **kw):
-    return subprocess.Popen(CLI + argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+    return subprocess.Popen(CLI + argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_as_from_a_terminal, **kw)
 
 
 def run(argv):

@@ -33,7 +33,7 @@ import time
 from enumerate.completeness import run_completeness
 from enumerate.grow import grow
 from landscape.cli._common import amplitudes
-from landscape.potential import Potential, parse_exponents
+from landscape.potentials.pair import Potential, parse_exponents
 from landscape.settings import GrowthSettings, HoppingSettings, SurveySettings
 
 

@@ -9,7 +9,7 @@
 The catalogue grown to size n as check_budget.py grows it (each size below checked with
 the defaults), then for each step size and pull: every minimum of every mixed composition
 displaced `copies` times (Gaussian of std step, sigma_LL), each copy quenched with that
-pull and classified as the survey does (landscape.neighbourhood), and the closure run over
+pull and classified as the survey does (enumerate.neighbourhood), and the closure run over
 the new minima this reaches, each copy's outcome kept per start minimum.  Printed: the
 share of copies that fall back into the minimum they started from, the cost per copy and
 worker, and, reading a survey of k copies off the first k outcomes of each start in
@@ -28,12 +28,12 @@ from dataclasses import dataclass
 import numpy as np
 from check_budget import grown_catalogue    # benchmarks/, the script's own folder
 
-from landscape.classify import Classifier, minimum_key
-from landscape.composition import species_array
-from landscape.minima_index import MinimaIndex
-from landscape.neighbourhood import displaced_copies
+from landscape.optimisation.classify import Classifier, minimum_key
+from landscape.model.composition import species_array
+from landscape.identity.minima_index import MinimaIndex
+from enumerate.neighbourhood import displaced_copies
 from landscape.parallel import Pool
-from landscape.potential import Potential, parse_exponents
+from landscape.potentials.pair import Potential, parse_exponents
 from landscape.settings import SurveySettings
 
 

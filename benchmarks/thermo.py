@@ -10,8 +10,8 @@ from __future__ import annotations
 import argparse
 import time
 
-from landscape.catalog import read_catalog
-from landscape.thermodynamics import anneal, heat_capacity, occupation
+from landscape.storage.hdf5 import read_catalog
+from landscape.thermodynamics.harmonic import anneal, heat_capacity, occupation
 
 
 def main():

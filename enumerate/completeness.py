@@ -1,17 +1,17 @@
 """The completeness check: independent searches over every composition, adding what growth missed.
 
 For each composition:
-  1. basin hopping (landscape.basin): chains of perturb-minimise-accept steps
+  1. basin hopping (landscape.sampling.basin): chains of perturb-minimise-accept steps
      started from the catalogued clusters;
-  2. random quenches (landscape.sampling's quench protocol: uniform random
+  2. random quenches (landscape.sampling.quench's quench protocol: uniform random
      starts in a square box at a stated packing, the centroid pull, minimise):
      a search that does not start from the catalogue at all;
-  3. the neighbourhood survey (landscape.neighbourhood, when the budget asks for it):
+  3. the neighbourhood survey (enumerate.neighbourhood, when the budget asks for it):
      every catalogued minimum displaced a fixed number of times, and every new
      minimum in turn.
 Every MS minimum a search reaches that is not catalogued is added (found_by =
 basin_hopping; quench when only the quenches reached it; neighbourhood when only
-the survey did) and the composition renumbered (landscape.cluster.add_minima).
+the survey did) and the composition renumbered (landscape.model.records.add_minima).
 
 The evidence stored with the composition (entry.completeness, the complete_*
 attributes of the file; complete_history keeps every check): each method's
@@ -31,21 +31,17 @@ import dataclasses
 import datetime as _dt
 from dataclasses import dataclass
 
-import numpy as np
 
-from landscape.basin import ChainTask, chain_tasks, merge_chains, run_chain
-from landscape.classify import FRAGMENTED, Classifier, minimum_key
-from landscape.cluster import Catalog, CompositionEntry, add_minima
-from landscape.composition import species_array
-from landscape.errors import InputError
-from landscape.minima_index import MinimaIndex
-from landscape.neighbourhood import NeighbourhoodBlock, merge_neighbourhood, neighbourhood_blocks, survey_block
+from landscape.sampling.basin import ChainTask, chain_tasks, merge_chains, run_chain
+from landscape.optimisation.classify import FRAGMENTED, Classifier, minimum_key
+from landscape.model.records import Catalog, CompositionEntry, add_minima
+from landscape.model.composition import species_array
+from landscape.identity.minima_index import MinimaIndex
+from enumerate.neighbourhood import NeighbourhoodBlock, merge_neighbourhood, neighbourhood_blocks, survey_block
 from landscape.parallel import Pool
-from landscape.sampling import quench_blocks, quench_outcomes
+from landscape.sampling.quench import quench_blocks, quench_outcomes
 from landscape.settings import HoppingSettings, QuenchSettings, SurveySettings
-
-SATURATION_POINTS = 50
-
+from enumerate.check_record import saturation_curve
 
 @dataclass
 class CompositionCheck:
@@ -54,44 +50,6 @@ class CompositionCheck:
     key: tuple[int, int]
     record: dict
     new_minima: list
-
-
-def shown_curves(entry: CompositionEntry) -> dict | None:
-    """The completeness record whose curves the entry shows, or None: its strongest check
-    (`completeness`: the most trials, the latest among equals) when that has saturation curves,
-    else the latest record in its history that has them."""
-    with_curves = [r for r in entry.completeness_history + [entry.completeness] if "saturation_bh_trials" in r]
-    return with_curves[-1] if with_curves else None
-
-
-def checked_entries(catalog: Catalog, path: str, n: int | None = None, chosen: list | None = None) -> list:
-    """The compositions with saturation curves: of `chosen`, or every one of size n (default: the
-    largest checked size).  InputError when there are none."""
-    if chosen is None:
-        sizes = sorted({e.n for e in catalog.entries.values() if shown_curves(e)})
-        n = n if n is not None else (sizes[-1] if sizes else None)
-        chosen = catalog.at(n) if n in catalog.levels() else []
-    entries = [e for e in chosen if shown_curves(e)]
-    if not entries:
-        raise InputError(f"{path}: no saturation curves for that selection; run 'clusters complete' "
-                         "(or a build with --complete) first")
-    return entries
-
-
-def saturation_curve(first_seen: list[int], trials: int) -> tuple[list[int], list[int]]:
-    """(trials t, distinct minima reached within the first t trials) at up to SATURATION_POINTS
-    evenly spaced t ending at `trials`; first_seen: the trial (1-based) each minimum was first reached."""
-    grid = np.unique(np.linspace(0, trials, SATURATION_POINTS + 1).round().astype(np.int64)[1:])
-    reached = np.searchsorted(np.sort(np.asarray(first_seen, dtype=np.int64)), grid, side="right")
-    return [int(t) for t in grid], [int(k) for k in reached]
-
-
-def tail_of_curve(trials: list[int], reached: list[int], fraction: float = 0.2) -> int:
-    """Distinct minima first reached in the last `fraction` of the trials of a saturation curve
-    (0: the search reached nothing new over its tail)."""
-    t = np.asarray(trials)
-    before = np.asarray(reached)[t <= (1.0 - fraction) * t[-1]]
-    return int(reached[-1] - (before[-1] if before.size else 0))
 
 
 @dataclass

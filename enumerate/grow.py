@@ -4,7 +4,7 @@ Start from the three dimers (SS, SL, LL at r_m).  For each composition
 (n_S, n_L) at size N, take every minimum (representatives and variants) of
 (n_S - 1, n_L) and add an S, and of (n_S, n_L - 1) and add an L, at every
 candidate site of sites.py; reject overlaps; minimise; keep what passes the MS
-test of landscape.stability; identify by certificate, keeping minima that
+test of landscape.optimisation.stability; identify by certificate, keeping minima that
 share a certificate but differ in geometry as variants.
 
 Results do not depend on the number of workers: tasks are formed and merged
@@ -17,15 +17,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from enumerate.sites import contact_sites, overlaps
-from landscape.classify import Relaxer, relax
-from landscape.cluster import (Catalog, Cluster, CompositionEntry, empty_stats, index_minima, minima_arrays,
+from landscape.optimisation.classify import Relaxer, relax
+from landscape.model.records import (Catalog, Cluster, CompositionEntry, empty_stats, index_minima, minima_arrays,
                                minima_from_arrays)
-from landscape.composition import compositions_of, species_array
+from landscape.model.composition import compositions_of, species_array
 from landscape.errors import InputError
-from landscape.minima_index import MinimaIndex, fingerprint_of_minimum, keep_fingerprint
+from landscape.identity.minima_index import MinimaIndex, fingerprint_of_minimum, keep_fingerprint
 from landscape.parallel import Pool
-from landscape.potential import Potential
-from landscape.settings import GrowthSettings
+from landscape.potentials.pair import Potential
+from landscape.settings import NMAX_DEFAULT, GrowthSettings
 
 
 @dataclass(frozen=True)
@@ -142,7 +142,7 @@ def needed_compositions(nmax: int, requested: list[tuple[int, int]] | None) -> d
     return {n: sorted(c, key=lambda c: -c[0]) for n, c in need.items()}
 
 
-def grow(potential: Potential, nmax: int = 7, compositions: list[tuple[int, int]] | None = None,
+def grow(potential: Potential, nmax: int = NMAX_DEFAULT, compositions: list[tuple[int, int]] | None = None,
          settings: GrowthSettings | None = None, workers: int | None = None,
          reuse: Catalog | None = None, progress: bool = False, checkpoint=None, after_level=None) -> Catalog:
     """Build the catalogue of every MS cluster up to size nmax.

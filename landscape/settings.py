@@ -26,7 +26,7 @@ import numpy as np
 from dataclasses import asdict, dataclass, fields
 
 from landscape.errors import InputError
-from landscape.potential import well_width
+from landscape.potentials.pair import well_width
 
 SEED_MAX = 2**63 - 1       # seeds are stored as HDF5 int64 attributes
 
@@ -108,6 +108,11 @@ class MinimiserSettings(_Settings):
 _MIN = MinimiserSettings()
 
 
+MIN_CLASSIFIED = 0.01    # a sample is refused below this fraction of classified runs
+NMAX_DEFAULT = 7     # a build's largest size when none is asked for
+CHECK_FROM_N = 8     # growth alone misses clusters from N = 7 on; from 8 a build checks each size by default
+
+
 @dataclass(frozen=True)
 class GrowthSettings(_Settings):
     """Every numerical choice of the growth; all recorded in the catalogue (growth_* attributes).
@@ -170,7 +175,7 @@ class SurveySettings(_Settings):
     chain, and as many random quenches, from uniform starts at area fraction `packing` (the
     quench protocol; the pull is the basin hopping's).  `steps` or `quenches` set fix that
     search's budget instead (quenches = 0: no second search).  The neighbourhood survey
-    (landscape.neighbourhood) displaces every catalogued minimum `perturbations` times by
+    (enumerate.neighbourhood) displaces every catalogued minimum `perturbations` times by
     Gaussians of std `perturbation_step` (sigma_LL), and every new minimum in turn
     (perturbations = 0: no third search); its copies descend with centroid pull
     `perturbation_pull` (default none: with the chains' pull the survey never reached some
@@ -300,12 +305,12 @@ class InsertionSettings(LangevinSettings):
 
 @dataclass(frozen=True)
 class ConnectSettings(_Settings):
-    """The transition-state search of a composition (landscape.transition_states).
+    """The transition-state search of a composition (landscape.transitions.search).
 
     From every catalogued minimum, eigenvector following starts along every non-trivial Hessian
     mode in both directions, plus `perturbations` starts per minimum from a Gaussian displacement
     (std `perturbation_size`) along a random direction, plus (with `walks`) one floppy walk per
-    contact (landscape.floppy: the contact broken, the cluster moved along the one floppy mode
+    contact (landscape.transitions.floppy: the contact broken, the cluster moved along the one floppy mode
     left until another contact forms, eigenvector following from the walk's highest point); then
     double-ended searches between components of the network that are still apart."""
 

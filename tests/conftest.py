@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from enumerate.grow import grow
-from landscape.potential import Potential
+from landscape.potentials.pair import Potential
 
 
 @pytest.fixture(scope="session")

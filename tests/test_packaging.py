@@ -31,7 +31,7 @@ def test_shipped_catalogues_are_package_data():
 
 
 def test_shipped_name_resolves_for_readers_and_is_refused_to_writers(tmp_path, monkeypatch):
-    from landscape.catalog import resolve_catalog, shipped_catalogs
+    from landscape.storage.hdf5 import resolve_catalog, shipped_catalogs
     from landscape.errors import InputError
 
     monkeypatch.chdir(tmp_path)

@@ -169,8 +169,8 @@ WRITERS = {"complete", "sample", "connect"}
 
 def _resolve_catalogs(args) -> None:
     """Catalogue arguments naming a shipped catalogue (clusters counts lj12-6_jkr) become its file."""
-    from landscape.catalog import resolve_catalog
-    from landscape.updates import check_writable
+    from landscape.storage.hdf5 import resolve_catalog
+    from landscape.storage.updates import check_writable
 
     write = args.command in WRITERS or getattr(args, "add", False) is True
     for attr in ("catalog", "catalog_a", "catalog_b"):

@@ -162,49 +162,11 @@ def survey_settings(args) -> SurveySettings:
                           mode_amplitudes=args.mode_amplitudes)
 
 
-COMPLETE_HEADERS = ["N", "composition", "minima", "bh_reached", "q_reached", "neither", "bh_new", "q_new", "nb_new",
-                    "bh_last_new", "q_last_new", "bh_tail", "q_tail", "nb_tail"]
-
-
-def completeness_rows(entries, records) -> list[list]:
-    """One row per check record: minima before it, catalogued minima basin hopping and the
-    quenches reached and neither did, minima each search added (nb: the neighbourhood survey,
-    '-' where it did not run), the trial of each search's last first-reach (bh: step per chain),
-    and the distinct minima each first reached in the last fifth of its trials (tail; the survey's:
-    in the last fifth of its copies of each catalogued minimum, '-' for checks before 2026-12-17)."""
-    from enumerate.completeness import tail_of_curve
-    rows = []
-    for e, r in zip(entries, records):
-        q = bool(r["quench_runs"])
-        rows.append([e.n, e.name, r["minima_before"], r["visited_catalogued_minima"],
-                     r.get("quench_visited_catalogued_minima", "-"), r.get("catalogued_reached_by_neither", "-"),
-                     r["added_by_basin_hopping"], r["added_by_quench_only"] if q else "-",
-                     r.get("added_by_neighbourhood_only", "-"),
-                     f"{r['last_new_step']}/{r['bh_steps']}", f"{r['quench_last_new_run']}/{r['quench_runs']}" if q else "-",
-                     tail_of_curve(r["saturation_bh_trials"], r["saturation_bh_minima"]),
-                     tail_of_curve(r["saturation_quench_trials"], r["saturation_quench_minima"]) if q else "-",
-                     tail_of_curve(r["saturation_nbhd_copies"], r["saturation_nbhd_minima"])
-                     if r.get("saturation_nbhd_copies") else "-"])
-    return rows
-
-
-# counts_table's last five columns: (column, the Cluster.found_by it counts) for what growth did not find
-FOUND_BY = (("by_bh", "basin_hopping"), ("by_q", "quench"), ("by_nb", "neighbourhood"),
-            ("by_ts", "transition_search"), ("identified", "identify"))
-
-
 def counts_table(catalog) -> str:
     """Clusters per composition by contact class, the extra same-label variants, and how many of
     the minima (clusters and variants) growth did not find: first found by basin hopping, only by
     the random quenches, only by the neighbourhood survey, by a transition-state search (`clusters
     connect`), or added by `clusters identify --add`."""
-    rows = []
-    for n in catalog.levels():
-        for e in catalog.at(n):
-            c = e.class_counts()
-            found_by = [m.found_by for m in e.all_minima()]
-            rows.append([n, e.name, len(e.clusters), c["isostatic"], c["hyperstatic"], c["hypostatic"],
-                         len(e.variants)] + [found_by.count(k) for _, k in FOUND_BY])
-    return format_table(["N", "composition", "total", "isostatic", "hyperstatic", "hypostatic", "variants"]
-                        + [column for column, _ in FOUND_BY], rows)
+    from landscape.model.records import count_rows
+    return format_table(*count_rows(catalog))
 

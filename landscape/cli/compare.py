@@ -4,14 +4,15 @@ from __future__ import annotations
 import math
 
 from landscape.cli._common import format_table
+from landscape.identity.compare import SAME_THRESHOLD
 
 
 def add_arguments(p):
     p.add_argument("catalog_a", help="catalogue A (.h5)")
     p.add_argument("catalog_b", nargs="?", help="catalogue B (.h5); not with --closest-to")
     p.add_argument("--composition", default=None, help="one or a comma list (default: every common composition)")
-    p.add_argument("--threshold", type=float, default=0.6,
-                   help="largest Delta R (sigma_LL) for a 'changed' pair (default 0.6)")
+    p.add_argument("--threshold", type=float, default=SAME_THRESHOLD,
+                   help=f"largest Delta R (sigma_LL) for a 'changed' pair (default {SAME_THRESHOLD:g})")
     p.add_argument("--closest-to", default=None,
                    help="rank A's clusters by Delta R to a measured cluster (CSV species,x,y or extxyz)")
     p.add_argument("--scale", type=float, default=1.0,
@@ -19,12 +20,12 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from landscape.addresses import parse_compositions
-    from landscape.catalog import read_catalog
-    from landscape.compare import compare_entries, rank_by_distance
-    from landscape.contacts import contact_names
-    from landscape.composition import composition_name
-    from landscape.coordinates import check_scale, read_coordinates
+    from landscape.storage.addresses import parse_compositions
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.identity.compare import compare_entries, rank_by_distance
+    from landscape.identity.contacts import contact_names
+    from landscape.model.composition import composition_name
+    from landscape.storage.coordinates import check_scale, read_coordinates
     from landscape.errors import InputError
 
     check_scale(args.scale)

@@ -2,8 +2,9 @@
 neighbourhood survey)."""
 from __future__ import annotations
 
-from landscape.cli._common import (COMPLETE_HEADERS, add_hopping_options, add_quiet, add_selection, add_workers,
-                                   completeness_rows, format_table, hopping_settings, progress_wanted, survey_settings,
+from enumerate.check_record import REPORT_HEADERS, report_rows
+from landscape.cli._common import (add_hopping_options, add_quiet, add_selection, add_workers,
+                                   format_table, hopping_settings, progress_wanted, survey_settings,
                                    workers)
 
 
@@ -17,9 +18,9 @@ def add_arguments(p):
 
 def run(args) -> int:
     from enumerate.completeness import run_completeness
-    from landscape.addresses import select_entries
-    from landscape.catalog import read_catalog
-    from landscape.updates import merge_completeness, update_catalog
+    from landscape.storage.addresses import select_entries
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.storage.updates import merge_completeness, update_catalog
 
     catalog = read_catalog(args.catalog)
     entries = select_entries(catalog, args.n, args.composition)
@@ -32,7 +33,7 @@ def run(args) -> int:
 
 def completeness_report(entries, checks, hopping, survey) -> str:
     """The table of a check, the catalogued clusters basin hopping missed, and the legend."""
-    lines = [format_table(COMPLETE_HEADERS, completeness_rows(entries, [c.record for c in checks]))]
+    lines = [format_table(REPORT_HEADERS, report_rows(entries, [c.record for c in checks]))]
     for e, c in zip(entries, checks):
         if c.record["unvisited_clusters"]:
             lines.append(f"{e.name}: catalogued clusters basin hopping did not visit: {c.record['unvisited_clusters']}")

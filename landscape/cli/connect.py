@@ -29,10 +29,10 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from landscape.addresses import select_entries
-    from landscape.catalog import read_catalog
-    from landscape.transition_states import connect
-    from landscape.updates import merge_transition_states, update_catalog
+    from landscape.storage.addresses import select_entries
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.transitions.connect import connect
+    from landscape.storage.updates import merge_transition_states, update_catalog
 
     catalog = read_catalog(args.catalog)
     entries = select_entries(catalog, args.n, args.composition)
@@ -42,12 +42,12 @@ def run(args) -> int:
     with progress_bar(args, len(entries), "composition", "transition states") as tick:
         results = connect(catalog, entries, settings, workers(args), progress=tick)
     update_catalog(args.catalog, merge_transition_states(args.catalog, results), computed=catalog)
-    rows = [[e.n, e.name, r.stats["minima"], r.stats["starts"], r.stats["walks"],
-             r.stats["walks_on_plateaus"], r.stats["transition_states"],
-             r.stats["degenerate"], r.stats["components"], r.stats["unconnected_clusters"] or "-",
-             r.stats["new_in_last_10_percent_of_starts"], r.stats["new_minima"]] for e, r in zip(entries, results)]
+    rows = [[e.n, e.name, r.stats.minima, r.stats.starts, r.stats.walks,
+             r.stats.walks_on_plateaus, r.stats.transition_states,
+             r.stats.degenerate, r.stats.components, r.stats.unconnected_clusters or "-",
+             r.stats.new_in_last_10_percent_of_starts, r.stats.new_minima] for e, r in zip(entries, results)]
     print(format_table(HEADERS, rows))
-    searches = sum(r.stats["starts"] + r.stats["double_ended_tried"] for r in results)
+    searches = sum(r.stats.starts + r.stats.double_ended_tried for r in results)
     elapsed = time.perf_counter() - start
     print(f"\n{sum(len(r.transition_states) for r in results)} transition states in {len(entries)} compositions; "
           f"{searches} saddle searches in {elapsed:.1f} s ({searches / elapsed:.0f} per second); "

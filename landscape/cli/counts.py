@@ -1,7 +1,8 @@
 """clusters counts: the number of clusters per N and composition, by contact class."""
 from __future__ import annotations
 
-from landscape.cli._common import COMPLETE_HEADERS, completeness_rows, counts_table, format_table
+from enumerate.check_record import REPORT_HEADERS, report_rows
+from landscape.cli._common import counts_table, format_table
 
 
 def add_arguments(p):
@@ -14,14 +15,14 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from landscape.catalog import read_catalog
+    from landscape.storage.hdf5 import read_catalog
 
     catalog = read_catalog(args.catalog)
     p = catalog.potential
     print(f"# {args.catalog}: LJ({p.m:g},{p.n:g}) {p.mixing} mixing, ratio {p.ratio:g}, cutoff {p.cutoff:g} sigma_ij")
     print(counts_table(catalog))
     if args.checks:
-        from enumerate.completeness import shown_curves   # the kernels' modules only when asked
+        from enumerate.check_record import shown_curves
         entries = [e for n in catalog.levels() for e in catalog.at(n)]
         checked = [(e, shown_curves(e)) for e in entries]
         checked = [(e, r) for e, r in checked if r]
@@ -37,5 +38,5 @@ def run(args) -> int:
               "(columns as 'clusters complete' prints them: minima = catalogued minima before that check; "
               "*_last_new = the trial of each search's last first reach of a minimum, basin hopping's a step "
               "within a chain; *_tail = minima first reached in the last fifth of the trials)")
-        print(format_table(COMPLETE_HEADERS, completeness_rows([e for e, _ in checked], [r for _, r in checked])))
+        print(format_table(REPORT_HEADERS, report_rows([e for e, _ in checked], [r for _, r in checked])))
     return 0

@@ -12,11 +12,11 @@ def add_arguments(p):
 def run(args) -> int:
     import sys
 
-    from landscape.addresses import resolve_cluster
-    from landscape.catalog import read_catalog
-    from landscape.distance import align
-    from landscape.coordinates import check_scale
-    from landscape.identify import units_hint
+    from landscape.storage.addresses import resolve_cluster
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.identity.distance import align
+    from landscape.storage.coordinates import check_scale
+    from landscape.analysis.identify import units_hint
 
     check_scale(args.scale)
     pa, sa, la = resolve_cluster(args.a, args.scale)

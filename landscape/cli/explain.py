@@ -16,18 +16,15 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from landscape.addresses import one_entry
-    from landscape.catalog import read_catalog
-    from landscape.errors import InputError
-    from landscape.explain import agreement, cooling_parameters, predictions
-    from landscape.network import barriers_to_global_minimum
+    from landscape.storage.addresses import one_entry
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.thermodynamics.explain import agreement, cooling_parameters, predictions
+    from landscape.transitions.network import barriers_to_global_minimum
     from landscape.settings import CoolingSettings
 
     catalog = read_catalog(args.catalog)
     entry = one_entry(catalog, args.composition, args.catalog)
-    if args.sample not in entry.samples:
-        raise InputError(f"no sample {args.sample!r} in {entry.name} (have: {', '.join(sorted(entry.samples))})")
-    sample = entry.samples[args.sample]
+    sample = entry.sample_named(args.sample)
     t0, rate = cooling_parameters(sample, args.t0, args.rate)
     CoolingSettings(t0=t0, rate=rate)
     basin = entry.samples.get(args.basin_sample)

@@ -14,10 +14,10 @@ def add_arguments(p):
 def run(args) -> int:
     import os
 
-    from landscape.addresses import select_entries
-    from landscape.catalog import read_catalog
+    from landscape.storage.addresses import select_entries
+    from landscape.storage.hdf5 import read_catalog
     from landscape.errors import InputError
-    from landscape.export import export
+    from landscape.views.export import export
 
     if os.path.isdir(args.out):
         raise InputError(f"--out {args.out!r} is a directory; name a file")

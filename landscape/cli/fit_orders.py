@@ -12,11 +12,11 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from landscape.addresses import one_entry
-    from landscape.catalog import read_catalog
-    from landscape.coordinates import read_target
+    from landscape.storage.addresses import one_entry
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.storage.coordinates import read_target
     from landscape.errors import InputError
-    from landscape.protocols import fit_order_weights
+    from landscape.sampling.protocols import fit_order_weights
 
     catalog = read_catalog(args.catalog)
     entry = one_entry(catalog, args.composition, args.catalog)

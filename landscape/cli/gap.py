@@ -17,10 +17,11 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from landscape import gap, plots
-    from landscape.addresses import parse_compositions
+    from landscape.analysis import gap
+    from landscape.views import plots
+    from landscape.storage.addresses import parse_compositions
     from landscape.errors import InputError
-    from landscape.potential import Potential, parse_exponents
+    from landscape.potentials.pair import Potential, parse_exponents
 
     keys = parse_compositions(args.composition)
     if keys is None or len(keys) != 1:

@@ -10,8 +10,8 @@ def add_arguments(p):
 def run(args) -> int:
     import os
 
-    from landscape.catalog import read_catalog
-    from landscape.site import write_site
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.views.site import write_site
 
     catalog = read_catalog(args.catalog)
     pages = write_site(catalog, args.out)

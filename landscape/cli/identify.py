@@ -15,10 +15,10 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from landscape.catalog import read_catalog
-    from landscape.coordinates import read_frames
-    from landscape.identify import identify
-    from landscape.updates import merge_completeness, update_catalog
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.storage.coordinates import read_frames
+    from landscape.analysis.identify import identify
+    from landscape.storage.updates import merge_minima, update_catalog
 
     catalog = read_catalog(args.catalog)
     frames = read_frames(args.file, args.scale)
@@ -38,9 +38,7 @@ def run(args) -> int:
     for h in sorted(hints):
         print(f"hint: {h}")
     if found and args.add:
-        from enumerate.completeness import CompositionCheck
-        checks = [CompositionCheck(key, {"found_by": "identify", "steps_total": 0}, [c]) for key, c in found]
-        merge = merge_completeness(args.catalog, checks)
+        merge = merge_minima(args.catalog, found)
         update_catalog(args.catalog, merge, computed=catalog)
         if merge.added:
             print(f"added {len(merge.added)} MS clusters to {args.catalog} (found_by = identify)")

@@ -2,35 +2,32 @@
 from __future__ import annotations
 
 from landscape.cli._common import format_table
+from landscape.settings import CoolingSettings
 
 
 def add_arguments(p):
+    c = CoolingSettings
     p.add_argument("catalog", help="catalogue file (.h5) with transition states")
     p.add_argument("--composition", required=True, help="the composition, e.g. 3S3L")
-    p.add_argument("--rate", type=float, default=0.1, help="cooling rate R, 1e-4..1 (default 0.1)")
-    p.add_argument("--t0", type=float, default=0.2, help="initial temperature, eps_LL (default 0.2)")
+    p.add_argument("--rate", type=float, default=c.rate, help=f"cooling rate R, 1e-4..1 (default {c.rate:g})")
+    p.add_argument("--t0", type=float, default=c.t0, help=f"initial temperature, eps_LL (default {c.t0:g})")
     p.add_argument("--start", default="equilibrium", choices=["equilibrium", "basin"],
                    help="initial distribution: harmonic equilibrium at T0 (default) or a quench sample's")
     p.add_argument("--basin-sample", default="quench", help="with --start basin: the quench sample (default quench)")
 
 
 def run(args) -> int:
-    from landscape.addresses import one_entry
-    from landscape.catalog import read_catalog
-    from landscape.errors import InputError
-    from landscape.settings import CoolingSettings
-    from landscape.thermodynamics import anneal, occupation
+    from landscape.storage.addresses import one_entry
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.thermodynamics.harmonic import anneal, occupation
 
     CoolingSettings(t0=args.t0, rate=args.rate)       # the same ranges as protocol 1
     catalog = read_catalog(args.catalog)
     entry = one_entry(catalog, args.composition, args.catalog)
-    if not entry.connect:
-        raise InputError(f"{entry.name} of {args.catalog} has no transition states; run 'clusters connect' first")
+    entry.require_transition_states()
     basin = None
     if args.start == "basin":
-        if args.basin_sample not in entry.samples:
-            raise InputError(f"no sample {args.basin_sample!r} in {entry.name}")
-        basin = entry.samples[args.basin_sample].probability
+        basin = entry.sample_named(args.basin_sample).probability
     eq = occupation(entry, [args.t0], catalog.settings.zero_tol)[0]
     final = anneal(entry, catalog.potential, args.t0, args.rate, args.start, catalog.settings.zero_tol, basin=basin)
     rows = [[c.index, c.energy_per_bubble, c.contact_class, float(eq[c.index - 1]), float(final[c.index - 1])]

@@ -17,15 +17,14 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from landscape.addresses import one_entry
-    from landscape.catalog import read_catalog
     from landscape.errors import InputError
-    from landscape.network import lowest_barrier_path, rearrangement_type
+    from landscape.storage.addresses import one_entry
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.transitions.network import lowest_barrier_path, rearrangement_type
 
     catalog = read_catalog(args.catalog)
     entry = one_entry(catalog, args.composition, args.catalog)
-    if not entry.connect:
-        raise InputError(f"{entry.name} of {args.catalog} has no transition states; run 'clusters connect' first")
+    entry.require_transition_states()
     if args.barriers:
         return _barriers(entry, args.sample)
     if args.start is None or args.end is None:
@@ -44,19 +43,16 @@ def run(args) -> int:
     print(f"\nhighest transition state on the path: U = {highest:.6f} eps_LL, "
           f"{highest - start.energy:.6f} above cluster {args.start}")
     if args.plot:
-        from landscape import plots
+        from landscape.views import plots
         plots.path_profile(entry, steps, args.plot)
         print(f"wrote {args.plot}")
     return 0
 
 
 def _barriers(entry, sample_name) -> int:
-    from landscape.errors import InputError
-    from landscape.network import barrier_probability_correlation, barriers_to_global_minimum
+    from landscape.transitions.network import barrier_probability_correlation, barriers_to_global_minimum
 
-    if sample_name is not None and sample_name not in entry.samples:
-        raise InputError(f"no sample {sample_name!r} in {entry.name}")
-    sample = entry.samples.get(sample_name)
+    sample = entry.sample_named(sample_name) if sample_name is not None else None
     barriers = barriers_to_global_minimum(entry)
     rows = []
     for c in entry.clusters:

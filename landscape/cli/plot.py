@@ -33,9 +33,9 @@ def _wrote(out: str) -> int:
 
 def run(args) -> int:
     from landscape.cli._common import check_figure_path
-    from landscape import plots
-    from landscape.addresses import one_entry
-    from landscape.catalog import read_catalog
+    from landscape.views import plots
+    from landscape.storage.addresses import one_entry
+    from landscape.storage.hdf5 import read_catalog
     from landscape.errors import InputError
 
     catalog = read_catalog(args.catalog)
@@ -47,7 +47,7 @@ def run(args) -> int:
         plots.class_counts([catalog] + others, out)
         return _wrote(out)
     if args.kind == "saturation":
-        from enumerate.completeness import checked_entries, shown_curves
+        from enumerate.check_record import checked_entries, shown_curves
         chosen = [one_entry(catalog, args.composition, args.catalog)] if args.composition else None
         checks = [(e, shown_curves(e)) for e in checked_entries(catalog, args.catalog, args.n, chosen)]
         plots.saturation(catalog, checks, out := args.out or f"{stem}_saturation.png")
@@ -58,22 +58,20 @@ def run(args) -> int:
         return _wrote(out)
     entry = one_entry(catalog, args.composition, args.catalog)
     if args.kind == "disconnectivity":
-        if not entry.connect:
-            raise InputError(f"{entry.name} has no transition states; run 'clusters connect' first")
-        if args.sample is not None and args.sample not in entry.samples:
-            raise InputError(f"no sample {args.sample!r} in {entry.name}")
+        entry.require_transition_states()
+        colour = entry.sample_named(args.sample) if args.sample is not None else None
         out = args.out or f"{stem}_{entry.name}_disconnectivity.png"
-        dg = plots.disconnectivity_graph(catalog, entry, out, entry.samples.get(args.sample))
+        dg = plots.disconnectivity_graph(catalog, entry, out, colour)
         if dg.left_out:
             print(f"not joined to cluster 1 (left out): {' '.join(map(str, dg.left_out))}")
         return _wrote(out)
     if args.kind == "thermo":
-        from landscape.thermodynamics import parse_temperatures
+        from landscape.thermodynamics.harmonic import parse_temperatures
         out = args.out or f"{stem}_{entry.name}_thermo.png"
         plots.thermo(catalog, entry, parse_temperatures("0.01:0.5:200"), out)
         return _wrote(out)
     if args.kind == "explain":
-        from landscape.explain import cooling_parameters, predictions
+        from landscape.thermodynamics.explain import cooling_parameters, predictions
         if args.sample not in entry.samples:
             raise InputError("--kind explain needs --sample NAME of a cooling sample")
         sample = entry.samples[args.sample]
@@ -83,13 +81,10 @@ def run(args) -> int:
         plots.explain(catalog, entry, sample, pred, out)
         return _wrote(out)
     if args.kind == "energy-probability":
-        if not entry.samples:
-            raise InputError(f"{entry.name} has no sample yet; run 'clusters sample' first")
-        name = args.sample or sorted(entry.samples)[-1]
-        if name not in entry.samples:
-            raise InputError(f"no sample {name!r} in {entry.name} (have: {', '.join(sorted(entry.samples))})")
+        name = args.sample or max(entry.samples, default="")
+        sample = entry.sample_named(name)
         out = args.out or f"{stem}_{entry.name}_energy-probability.png"
-        rho, p = plots.energy_probability(catalog, entry, entry.samples[name], out)
+        rho, p = plots.energy_probability(catalog, entry, sample, out)
         print(f"wrote {out}\nSpearman rank correlation of probability with U/N: rho = {rho:.3f}, p-value = {p:.3g} "
               f"(clusters seen at least once in sample '{name}')")
         return 0

@@ -26,11 +26,11 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from landscape.addresses import one_entry, select_entries
-    from landscape.catalog import read_catalog
-    from landscape.contacts import HYPERSTATIC, HYPOSTATIC, ISOSTATIC
+    from landscape.storage.addresses import one_entry, select_entries
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.identity.contacts import HYPERSTATIC, HYPOSTATIC, ISOSTATIC
     from landscape.errors import InputError
-    from landscape.export import cluster_record, transition_state_record
+    from landscape.views.export import cluster_record, transition_state_record
 
     catalog = read_catalog(args.catalog)
     if args.n is not None and args.n not in catalog.levels():
@@ -43,10 +43,7 @@ def run(args) -> int:
         raise InputError("--sample needs --composition")
     sample = None
     if args.sample is not None:
-        if args.sample not in want.samples:
-            have = ", ".join(sorted(want.samples)) or "none"
-            raise InputError(f"no sample {args.sample!r} in {args.composition} (have: {have})")
-        sample = want.samples[args.sample]
+        sample = want.sample_named(args.sample)
     keys = KEYS + (["probability", "stderr", "found_by"] if sample is not None else [])
     entries = [want] if want is not None else select_entries(catalog, args.n)
     if args.transition_states:

@@ -16,9 +16,9 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from landscape.addresses import one_entry
-    from landscape.catalog import read_catalog
-    from landscape.thermodynamics import heat_capacity, leaders, occupation, parse_temperatures
+    from landscape.storage.addresses import one_entry
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.thermodynamics.harmonic import heat_capacity, leaders, occupation, parse_temperatures
 
     catalog = read_catalog(args.catalog)
     entry = one_entry(catalog, args.composition, args.catalog)

@@ -1,7 +1,8 @@
 """The completeness check finds what growth missed and renumbers the composition."""
 import copy
 
-from enumerate.completeness import plan_checks, run_completeness, saturation_curve
+from enumerate.check_record import saturation_curve
+from enumerate.completeness import plan_checks, run_completeness
 from landscape.settings import HoppingSettings, MinimiserSettings, SurveySettings
 
 
@@ -68,7 +69,7 @@ def test_the_budget_follows_the_catalogue():
 def test_the_checks_trials_hand_over_to_newton_at_their_own_gradient(catalog_12_6):
     # every search of the check minimises with the catalogue's minimiser but L-BFGS hands over to
     # Newton at SurveySettings.newton_from; what a sample minimises with stays the catalogue's
-    from landscape.classify import Classifier
+    from landscape.optimisation.classify import Classifier
     entry = catalog_12_6.entries[(3, 3)]
     survey = SurveySettings(newton_from=3e-3)
     plan = plan_checks(catalog_12_6, [entry], HoppingSettings(seed=1), survey)[0]

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from enumerate.grow import _composition_tasks, _merge_composition, grow, grow_from_parent, needed_compositions
-from landscape.cluster import Cluster, minima_arrays, minima_from_arrays
-from landscape.minima_index import fingerprint, fingerprint_of_minimum
-from landscape.potential import Potential
+from landscape.model.records import Cluster, minima_arrays, minima_from_arrays
+from landscape.identity.minima_index import fingerprint, fingerprint_of_minimum
+from landscape.potentials.pair import Potential
 
 
 def counts(catalog, key):
@@ -53,7 +53,7 @@ def test_3s3l_30_50_has_28_sharing_22_graphs_with_12_6(catalog_12_6, catalog_30_
 
 
 def test_every_cluster_is_a_tight_minimum_with_connected_contacts(catalog_12_6):
-    from landscape.contacts import is_connected
+    from landscape.identity.contacts import is_connected
     for entry in catalog_12_6.entries.values():
         for c in entry.clusters:
             assert c.gradient_max < 1e-10
@@ -94,7 +94,7 @@ def test_a_block_of_clusters_crosses_a_pipe_unchanged(catalog_12_6):
     block = pickle.loads(pickle.dumps(minima_arrays(fresh, 6)))
     back = minima_from_arrays(block)
     assert len(back) == len(fresh) == len(grown) > 20
-    for a, b in zip(fresh, back):
+    for a, b in zip(fresh, back, strict=True):
         for name in ("positions", "species", "adjacency", "eigenvalues"):
             x, y = getattr(a, name), getattr(b, name)
             assert x.dtype == y.dtype and x.shape == y.shape and x.tobytes() == y.tobytes()

@@ -1,7 +1,7 @@
 import numpy as np
 
 from enumerate.sites import contact_sites, overlaps
-from landscape.potential import Potential
+from landscape.potentials.pair import Potential
 
 
 def test_two_contact_sites_touch_both_bubbles_at_r_m():

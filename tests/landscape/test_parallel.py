@@ -38,7 +38,7 @@ def test_a_failing_task_raises_in_the_parent_and_the_pool_is_gone():
 def test_a_dask_cluster_builds_the_same_catalogue(tmp_path, capsys):
     """A real scheduler and two worker processes on the loopback interface."""
     distributed = pytest.importorskip("distributed")
-    from landscape.catalog import read_catalog
+    from landscape.storage.hdf5 import read_catalog
     from landscape.cli import main
     from landscape.parallel import use_scheduler
 
@@ -74,12 +74,13 @@ def test_bad_scheduler_address_is_one_line(capsys, tmp_path):
 
 
 def test_an_interrupted_build_resumes(tmp_path, capsys, monkeypatch):
-    from enumerate import grow as grow_module
-    from landscape.catalog import read_catalog
-    from landscape.cli import build, main
+    from enumerate import build as build_module
+    from landscape.cli import main
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.storage.updates import Checkpoints
 
-    monkeypatch.setattr(build.Checkpoints, "SECONDS", 0.0)
-    real = grow_module.grow
+    monkeypatch.setattr(Checkpoints, "SECONDS", 0.0)
+    real = build_module.grow
     calls = {"n": 0}
 
     def dying_grow(*args, checkpoint=None, **kwargs):
@@ -90,11 +91,11 @@ def test_an_interrupted_build_resumes(tmp_path, capsys, monkeypatch):
                 raise KeyboardInterrupt        # the build dies after its 12th new composition
         return real(*args, checkpoint=count, **kwargs)
 
-    monkeypatch.setattr(grow_module, "grow", dying_grow)
+    monkeypatch.setattr(build_module, "grow", dying_grow)
     out = str(tmp_path / "r.h5")
     assert main(["build", "--nmax", "6", "--workers", "1", "--out", out, "--quiet"]) == 130
     assert len(read_catalog(out).entries) == 12
-    monkeypatch.setattr(grow_module, "grow", real)
+    monkeypatch.setattr(build_module, "grow", real)
     capsys.readouterr()
     assert main(["build", "--nmax", "6", "--workers", "1", "--out", out, "--quiet"]) == 0
     captured = capsys.readouterr()

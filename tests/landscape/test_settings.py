@@ -57,7 +57,7 @@ def test_messages_name_the_range_and_option():
 
 
 def test_mode_amplitudes_follow_the_well():
-    from landscape.potential import well_width
+    from landscape.potentials.pair import well_width
     s = SurveySettings(mode_amplitudes=[0.6, 1.2])
     assert s.mode_amplitudes == (0.6, 1.2)
     assert s.mode_amplitudes_for(well_width(12, 6)) == (0.6, 1.2)
@@ -89,7 +89,7 @@ def test_cli_defaults_are_the_dataclass_defaults():
 
 
 def test_connect_lengths_follow_the_well():
-    from landscape.potential import Potential
+    from landscape.potentials.pair import Potential
     from landscape.settings import ConnectSettings
     s = ConnectSettings()
     assert s.for_well(Potential(12, 6).well_width()) == s          # the reference well: unchanged

@@ -43,8 +43,8 @@ def test_counts_show_paper_numbers(capsys):
 
 
 def test_counts_say_which_search_found_what_growth_missed(capsys):
-    from landscape.catalog import read_catalog
-    from landscape.cli._common import FOUND_BY
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.model.records import FOUND_BY
     _, out, _ = run(capsys, "counts", SHIPPED_12_6)
     rows = counts_rows(out)
     entries = read_catalog(SHIPPED_12_6).at(8)
@@ -57,8 +57,8 @@ def test_counts_say_which_search_found_what_growth_missed(capsys):
 
 
 def test_counts_show_the_stored_checks(capsys, tmp_path):
-    from enumerate.completeness import shown_curves, tail_of_curve
-    from landscape.catalog import read_catalog
+    from enumerate.check_record import shown_curves, tail_of_curve
+    from landscape.storage.hdf5 import read_catalog
     code, out, _ = run(capsys, "counts", SHIPPED_12_6, "--checks")
     assert code == 0
     rows = {}
@@ -178,7 +178,7 @@ def test_complete_sample_query_plot_end_to_end(capsys, tmp_path):
     assert run(capsys, "build", "--nmax", "5", "--out", str(path), "--workers", "1", "--quiet")[0] == 0
     code, out, _ = run(capsys, "complete", str(path), "--n", "5", "--steps", "200", "--chains", "2", "--workers", "1")
     assert code == 0 and "no minimum outside the catalogue was found" in out
-    from landscape.catalog import read_catalog
+    from landscape.storage.hdf5 import read_catalog
     entry = read_catalog(str(path)).entries[(3, 2)]
     assert entry.completeness["visited_catalogued_clusters"] == 6 and entry.completeness["new_clusters"] == 0
     code, out, _ = run(capsys, "sample", str(path), "--protocol", "quench", "--composition", "3S2L",
@@ -245,7 +245,7 @@ def test_cooling_insertion_fit_orders_probabilities_commands(capsys, tmp_path):
 
 
 def test_measured_cluster_csv_distance_and_closest_to(capsys, tmp_path):
-    from landscape.catalog import read_catalog
+    from landscape.storage.hdf5 import read_catalog
     c = read_catalog(SHIPPED_12_6).entries[(3, 3)].clusters[6]
     measured = tmp_path / "measured.csv"
     # a 'measurement' in millimetres (sigma_LL = 2.5 mm), rotated and with the bubbles shuffled
@@ -279,7 +279,7 @@ def test_identify_refuses_a_configuration_whose_energy_overflows(capsys, tmp_pat
 
 
 def test_build_to_eight_checks_each_size_by_default_and_plots_saturation(capsys, tmp_path):
-    from landscape.catalog import read_catalog
+    from landscape.storage.hdf5 import read_catalog
     path = tmp_path / "s8.h5"
     code, out, err = run(capsys, "build", "--nmax", "8", "--compositions", "8S0L", "--out", str(path), "--workers",
                          "1", "--quiet", "--steps", "60", "--chains", "2", "--quenches", "300")
@@ -312,8 +312,8 @@ def test_build_to_eight_checks_each_size_by_default_and_plots_saturation(capsys,
 
 def test_a_build_stopped_during_its_check_resumes_with_the_unchecked(capsys, tmp_path, monkeypatch):
     import enumerate.completeness as completeness
-    from landscape.catalog import read_catalog
-    from landscape.updates import Checkpoints
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.storage.updates import Checkpoints
     monkeypatch.setattr(Checkpoints, "SECONDS", 0.0)        # a checkpoint after every composition
     real, calls = completeness.finish_check, []
 
@@ -344,7 +344,7 @@ def test_a_build_stopped_during_its_check_resumes_with_the_unchecked(capsys, tmp
 
 def test_every_command_takes_an_n10_catalogue(capsys, tmp_path):
     """N up to 10 for every command: the monodisperse S line to N = 10 (checked from N = 8 on)."""
-    from landscape.catalog import read_catalog
+    from landscape.storage.hdf5 import read_catalog
     path = str(tmp_path / "n10.h5")
     code, out, err = run(capsys, "build", "--nmax", "10", "--compositions", "10S0L", "--out", path, "--workers", "2",
                          "--quiet", "--steps", "100", "--chains", "2", "--quenches", "500")

@@ -33,7 +33,7 @@ def test_every_option_has_help_text():
 
 def test_counts_imports_neither_matplotlib_nor_kernels():
     code = ("import sys; from landscape.cli import main; main(['counts', 'catalogs/lj12-6_jkr.h5']); "
-            "print(sorted(m for m in ('matplotlib', 'numba', 'landscape.minimize', 'landscape.energy') "
+            "print(sorted(m for m in ('matplotlib', 'numba', 'landscape.optimisation.minimize', 'landscape.potentials.energy') "
             "if m in sys.modules), file=sys.stderr)")
     done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     assert done.stderr.strip() == "[]"

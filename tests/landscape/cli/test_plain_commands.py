@@ -2,10 +2,9 @@
 built catalogue (N <= 6), answers with a result or, where it cannot, one line and exit 2."""
 import os
 
-import numpy as np
 import pytest
 
-from landscape.catalog import read_catalog
+from landscape.storage.hdf5 import read_catalog
 from landscape.cli import COMMANDS, main
 
 
@@ -47,7 +46,7 @@ def test_every_command_with_only_its_required_arguments(capsys, fresh, tmp_path,
     for argv in works:
         code, out, err = answer(capsys, argv)
         assert code == 0, (argv, err)
-    assert os.path.isfile("catalogs/lj12-6_jkr.h5")
+    assert os.path.isfile("lj12-6_jkr.h5")                # no catalogs/ folder here: the current one
     assert read_catalog(c).entries[(1, 1)].connect          # connect stored the N = 2 network too
     sample = next(iter(read_catalog(c).entries[(3, 3)].samples))
     # these need an option that depends on what is asked: one line saying which

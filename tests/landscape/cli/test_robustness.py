@@ -14,9 +14,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings, strategies as st
 
 from enumerate.grow import grow
-from landscape.catalog import write_catalog
+from landscape.storage.hdf5 import write_catalog
 from landscape.cli import main
-from landscape.potential import Potential
+from landscape.potentials.pair import Potential
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 
@@ -147,6 +147,12 @@ def test_broken_pipe_ends_quietly(small):
     assert p.returncode == 0 and "Traceback" not in p.stderr and "Exception ignored" not in p.stderr
 
 
+def _as_from_a_terminal():
+    """A shell starts background jobs with SIGINT ignored, and a command keeps an ignored SIGINT;
+    these tests send it one, so it starts with the default disposition, as from a terminal."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _children(pid):
     try:
         with open(f"/proc/{pid}/task/{pid}/children") as f:
@@ -168,8 +174,9 @@ def _start_parallel_build(path):
     still growing when the test's signal arrives even on a loaded machine: to N = 7, in one full-suite
     run, it had reached its final write before the signal): workers appear with the first size grown."""
     p = subprocess.Popen([sys.executable, "-m", "landscape.cli", "build", "--nmax", "8", "--no-complete",
-                          "--workers", "2", "--out", path, "--quiet"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True)
+                          "--workers", "2", "--out", path, "--quiet"], cwd=ROOT,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, preexec_fn=_as_from_a_terminal)
     deadline = time.time() + 60
     while time.time() < deadline and len(_children(p.pid)) < 2:
         time.sleep(0.05)
@@ -304,7 +311,7 @@ def test_a_write_follows_a_symbolic_link_and_keeps_the_permissions(capsys, small
                  "--name", "via-link", "--workers", "1"]) == 0
     capsys.readouterr()
     assert link.is_symlink() and os.readlink(link) == str(target)
-    from landscape.catalog import read_catalog
+    from landscape.storage.hdf5 import read_catalog
     assert "via-link" in read_catalog(str(target)).entries[(2, 2)].samples
     assert oct(os.stat(target).st_mode & 0o777) == oct(0o640)
     assert sorted(os.listdir(tmp_path)) == [".real.h5.lock", "link.h5", "real.h5"]
@@ -338,7 +345,7 @@ def test_first_contact_input(capsys, small, tmp_path):
         assert "malformed composition" in refused(capsys, ["query", small, "--composition", comp])
     assert "sample name" in refused(capsys, ["sample", small, "--protocol", "quench", "--composition", "2S2L",
                                              "--name", ""])
-    from landscape.addresses import parse_compositions
+    from landscape.storage.addresses import parse_compositions
     assert parse_compositions("2S2L,3S1L,2S2L") == [(2, 2), (3, 1)]
 
 
@@ -356,9 +363,9 @@ def test_coordinate_files_with_a_byte_order_mark_bad_properties_or_too_many_bubb
 
 
 def test_a_catalogue_swapped_for_another_under_a_running_command_gets_nothing(capsys, small, tmp_path):
-    from landscape.catalog import read_catalog
-    from landscape.updates import Conflict, merge_samples, update_catalog
-    from landscape.sampling import sample_quench
+    from landscape.storage.hdf5 import read_catalog
+    from landscape.storage.updates import Conflict, merge_samples, update_catalog
+    from landscape.sampling.quench import sample_quench
     path = str(tmp_path / "s.h5")
     open(path, "wb").write(open(small, "rb").read())
     computed = read_catalog(path)
@@ -376,7 +383,7 @@ def test_a_catalogue_swapped_for_another_under_a_running_command_gets_nothing(ca
 
 
 def test_a_waiting_writer_says_whom_it_waits_for(small, tmp_path):
-    from landscape.updates import locked
+    from landscape.storage.updates import locked
     path = str(tmp_path / "w.h5")
     open(path, "wb").write(open(small, "rb").read())
     with locked(path):
@@ -390,7 +397,7 @@ def test_a_waiting_writer_says_whom_it_waits_for(small, tmp_path):
 
 
 def test_a_second_identical_identify_add_adds_nothing(capsys, small, tmp_path):
-    from landscape.catalog import read_catalog
+    from landscape.storage.hdf5 import read_catalog
     path = str(tmp_path / "i.h5")
     open(path, "wb").write(open(small, "rb").read())
     # an MS cluster the catalogue lacks: the last of 2S2L, dropped from the copy
@@ -414,7 +421,7 @@ def test_a_second_identical_identify_add_adds_nothing(capsys, small, tmp_path):
 def _signal_during_the_write(path, sig, name):
     p = subprocess.Popen([sys.executable, "-m", "landscape.cli", "sample", path, "--protocol", "quench",
                           "--composition", "2S2L", "--runs", "200", "--workers", "1", "--name", name], cwd=ROOT,
-                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, preexec_fn=_as_from_a_terminal)
     folder, base = os.path.split(path)
     deadline = time.time() + 120
     while p.poll() is None and time.time() < deadline and not any(
@@ -428,7 +435,7 @@ def _signal_during_the_write(path, sig, name):
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_a_signal_during_the_write_is_answered_and_the_write_completes(small, tmp_path, sig):
-    from landscape.catalog import read_catalog
+    from landscape.storage.hdf5 import read_catalog
     path = str(tmp_path / "g.h5")
     open(path, "wb").write(open(small, "rb").read())
     for k in range(3):

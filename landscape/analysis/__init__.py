@@ -1,0 +1,6 @@
+"""Questions asked across catalogues or of a measured cluster.
+
+identify: name a measured cluster (a coordinate file) by the catalogue's index; gap: the
+peripheral gap of a cluster against the range of the potential.  May import the layers
+below (errors ... thermodynamics) and enumerate.
+"""

@@ -1,0 +1,197 @@
+"""Numba kernels for classifying quenched configurations in blocks.
+
+For each configuration x, shape (2N,), of a block: the pair distances, whether
+the contact graph (r_ij < r_infl,ij, landscape.identity.contacts) is connected, the
+fingerprint of landscape.identity.minima_index (sorted pair distances per species pair),
+and a *graph key*: the contact matrix with the bubbles put in a fixed order
+(species, then contact number, then the sum of distances to all others rounded
+to 1e-6 sigma_LL, then the stored order), as N*N bytes.
+
+Why the key is exact: reordering the bubbles gives an isomorphic coloured graph,
+so the pynauty certificate of the reordered graph is the certificate of the
+original.  A classifier may therefore look the certificate up by key and call
+pynauty only for a key it has not met.  The ordering only decides how often
+keys repeat: it depends on the geometry, and on how the bubbles were numbered
+only among bubbles that tie on every criterion (symmetry-equivalent ones), so
+a minimum has few keys, all of which `relabelled_keys` lists; a key missed
+(a rounded sum on a rounding boundary) costs an extra pynauty call, never a
+wrong label.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def pair_distances(x):
+    """x (2N,) -> r (N, N)."""
+    N = x.shape[0] // 2
+    r = np.zeros((N, N))
+    for i in range(N):
+        for j in range(i + 1, N):
+            dx = x[2 * i] - x[2 * j]
+            dy = x[2 * i + 1] - x[2 * j + 1]
+            r[i, j] = r[j, i] = np.sqrt(dx * dx + dy * dy)
+    return r
+
+
+@njit(cache=True)
+def fingerprint_of(r, species):
+    """Sorted pair distances per species-pair kind (SS, then SL, then LL), r (N, N) -> (N(N-1)/2,)."""
+    N = species.shape[0]
+    out = np.empty(N * (N - 1) // 2)
+    start = 0
+    for kind in range(3):
+        block = []
+        for i in range(N):
+            for j in range(i + 1, N):
+                if species[i] + species[j] == kind:
+                    block.append(r[i, j])
+        values = np.sort(np.array(block, dtype=np.float64)) if len(block) else np.empty(0)
+        out[start:start + values.shape[0]] = values
+        start += values.shape[0]
+    return out
+
+
+@njit(cache=True)
+def _connected(adjacency):
+    N = adjacency.shape[0]
+    seen = np.zeros(N, dtype=np.bool_)
+    stack = [0]
+    seen[0] = True
+    count = 1
+    while len(stack):
+        i = stack.pop()
+        for j in range(N):
+            if adjacency[i, j] and not seen[j]:
+                seen[j] = True
+                count += 1
+                stack.append(j)
+    return count == N
+
+
+@njit(cache=True)
+def _order_criteria(r, species, r_contact):
+    """(adjacency (N, N) uint8, contact numbers (N,), sums of distances rounded to 1e-6 (N,) int64)."""
+    N = species.shape[0]
+    adjacency = np.zeros((N, N), dtype=np.uint8)
+    degree = np.zeros(N, dtype=np.int64)
+    total = np.zeros(N)
+    for i in range(N):
+        for j in range(N):
+            if i != j:
+                total[i] += r[i, j]
+                if r[i, j] < r_contact[species[i], species[j]]:
+                    adjacency[i, j] = 1
+                    degree[i] += 1
+    rounded = np.empty(N, dtype=np.int64)
+    for i in range(N):
+        rounded[i] = np.int64(np.round(total[i] * 1e6))
+    return adjacency, degree, rounded
+
+
+@njit(cache=True)
+def _key_order(species, degree, rounded):
+    """The bubbles in key order: stable sorts from the least to the most significant criterion."""
+    order = np.arange(species.shape[0])
+    order = order[np.argsort(rounded[order], kind="mergesort")]
+    order = order[np.argsort(degree[order], kind="mergesort")]
+    order = order[np.argsort(species[order], kind="mergesort")]
+    return order
+
+
+@njit(cache=True)
+def _key_in_order(adjacency, order):
+    N = order.shape[0]
+    key = np.empty(N * N, dtype=np.uint8)
+    for a in range(N):
+        for b in range(N):
+            key[a * N + b] = adjacency[order[a], order[b]]
+    return key
+
+
+@njit(cache=True)
+def graph_key(r, species, r_contact):
+    """(connected, key (N*N,) uint8, order (N,)) of one configuration: r (N, N) pair distances,
+    r_contact (2, 2) contact distances per species pair.  key is the contact matrix in `order`."""
+    adjacency, degree, rounded = _order_criteria(r, species, r_contact)
+    order = _key_order(species, degree, rounded)
+    return _connected(adjacency), _key_in_order(adjacency, order), order
+
+
+@njit(cache=True)
+def relabelled_keys(x, species, r_contact, most):
+    """The graph keys of configuration x (2N,) under every numbering of its bubbles: (K, N*N)
+    uint8, row 0 graph_key's own.  A renumbering changes the key only through the last
+    criterion of the order, the stored order among bubbles that agree on species, contact
+    number and rounded sum of distances (a tie group), so the keys are the contact matrix
+    in each order that permutes bubbles within tie groups.  All are keys of one coloured graph
+    (the same certificate).  Where more than `most` such orders exist (large tie groups:
+    highly symmetric clusters), only row 0."""
+    N = species.shape[0]
+    adjacency, degree, rounded = _order_criteria(pair_distances(x), species, r_contact)
+    order = _key_order(species, degree, rounded)
+    # tie groups: runs of order[start[g]:start[g + 1]] agreeing on every criterion
+    start = [0]
+    for a in range(1, N):
+        i, j = order[a - 1], order[a]
+        if species[i] != species[j] or degree[i] != degree[j] or rounded[i] != rounded[j]:
+            start.append(a)
+    start.append(N)
+    count = 1
+    for g in range(len(start) - 1):
+        for k in range(2, start[g + 1] - start[g] + 1):
+            count *= k
+            if count > most:
+                return _key_in_order(adjacency, order).reshape(1, N * N)
+    keys = np.empty((count, N * N), dtype=np.uint8)
+    permuted = order.copy()
+    for t in range(count):
+        # t in mixed radix (group sizes' factorials), each digit a permutation in Lehmer code
+        rest = t
+        for g in range(len(start) - 1):
+            a, b = start[g], start[g + 1]
+            size = b - a
+            radix = 1
+            for k in range(2, size + 1):
+                radix *= k
+            code = rest % radix
+            rest //= radix
+            pool = list(order[a:b])
+            for pos in range(size):
+                radix //= size - pos
+                pick = code // radix
+                code %= radix
+                permuted[a + pos] = pool.pop(pick)
+        keys[t] = _key_in_order(adjacency, permuted)
+    return keys
+
+
+@njit(cache=True)
+def block_keys(xs, species, r_contact):
+    """For a block xs (M, 2N): connected (M,), keys (M, N*N) uint8, orders (M, N),
+    fingerprints (M, N(N-1)/2)."""
+    M = xs.shape[0]
+    N = species.shape[0]
+    connected = np.zeros(M, dtype=np.bool_)
+    keys = np.zeros((M, N * N), dtype=np.uint8)
+    orders = np.zeros((M, N), dtype=np.int64)
+    fps = np.zeros((M, N * (N - 1) // 2))
+    for k in range(M):
+        r = pair_distances(xs[k])
+        c, key, order = graph_key(r, species, r_contact)
+        connected[k] = c
+        keys[k] = key
+        orders[k] = order
+        fps[k] = fingerprint_of(r, species)
+    return connected, keys, orders, fps
+
+
+@njit(cache=True)
+def fingerprints_within(a, b, tol):
+    """max_k |a_k - b_k| < tol for two fingerprints (False if either holds a NaN)."""
+    for k in range(a.shape[0]):
+        if not abs(a[k] - b[k]) < tol:
+            return False
+    return True

@@ -1,0 +1,207 @@
+"""Langevin dynamics with a linear cooling ramp: the paper's formation protocols.
+
+Integrator: BAOAB splitting of underdamped Langevin dynamics (Leimkuhler and
+Matthews 2013): half kick, half drift, exact Ornstein-Uhlenbeck velocity
+update at the current target temperature, half drift, half kick.  Chosen
+because the thermostat acts on every bubble independently (no global
+rescaling that would couple separate fragments), samples the target
+temperature exactly in the harmonic limit, and with friction 0 it is plain
+velocity Verlet.  Friction `gamma` (default 1, in 1/time units) and time step
+`dt` (default 0.005 sigma_LL sqrt(m/eps_LL); (30,50) contacts oscillate with
+period ~0.15) are options recorded with every sample.
+
+Target temperature: T(t) = max(T0 - R t, 0); a run ends when T reaches 0
+(T0 / R time units), followed by the tight minimisation of minimize.py.
+
+Boundaries: open (nothing), or closed: a square cell [0, side]^2 whose walls
+push a bubble back harmonically, V_wall = (k_wall / 2) (sigma_i/2 - h)^2 for a
+bubble centre at distance h < sigma_i/2 from a wall (k_wall = 100 eps_LL/sigma_LL^2).
+The walls are switched off for the final minimisation.
+
+Random numbers: numba's generator, reseeded at the start of every run with
+that run's own seed, so a run's outcome depends on its seed alone.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from landscape.potentials.energy import energy_gradient
+
+K_WALL = 100.0
+
+
+@njit(cache=True)
+def seed_numba(seed):
+    """Seed numba's own generator (np.random.seed from Python does not reach it)."""
+    np.random.seed(seed)
+
+
+@njit(cache=True)
+def wall_forces(x, species, diameters, side, k_wall, g):
+    """Add the gradient of the harmonic walls of the cell [0, side]^2 into g; returns their energy."""
+    u = 0.0
+    for i in range(species.shape[0]):
+        radius = 0.5 * diameters[species[i]]
+        for c in range(2):
+            q = x[2 * i + c]
+            if q < radius:
+                u += 0.5 * k_wall * (radius - q) ** 2
+                g[2 * i + c] -= k_wall * (radius - q)
+            elif q > side - radius:
+                u += 0.5 * k_wall * (q - side + radius) ** 2
+                g[2 * i + c] += k_wall * (q - side + radius)
+    return u
+
+
+@njit(cache=True)
+def _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, g):
+    u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+    if side > 0.0:
+        u += wall_forces(x, species, diameters, side, K_WALL, g)
+    return u
+
+
+@njit(cache=True)
+def langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, t0, rate, n_steps, dt, gamma):
+    """BAOAB steps in place on x, v (each (2N,)); target T(t) = max(t0 - rate t, 0).
+    side > 0 switches the closed cell on.  Returns the mean kinetic temperature
+    sum(v^2) / (2N) over the steps (mass 1)."""
+    D = x.shape[0]
+    g = np.empty(D)
+    _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, g)
+    c1 = np.exp(-gamma * dt)
+    c2 = np.sqrt(1.0 - c1 * c1)
+    kinetic = 0.0
+    for step in range(n_steps):
+        T = t0 - rate * (step + 0.5) * dt
+        if T < 0.0:
+            T = 0.0
+        for k in range(D):
+            v[k] -= 0.5 * dt * g[k]
+            x[k] += 0.5 * dt * v[k]
+        s = c2 * np.sqrt(T)
+        for k in range(D):
+            v[k] = c1 * v[k] + s * np.random.standard_normal()
+            x[k] += 0.5 * dt * v[k]
+        _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, g)
+        ksum = 0.0
+        for k in range(D):
+            v[k] -= 0.5 * dt * g[k]
+            ksum += v[k] * v[k]
+        kinetic += ksum / D
+    return kinetic / max(n_steps, 1)
+
+
+@njit(cache=True)
+def total_energy(x, v, species, sigma, eps, r_cut, m, n, diameters, side):
+    g = np.empty(x.shape[0])
+    return _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, g) + 0.5 * np.sum(v * v)
+
+
+@njit(cache=True)
+def random_placement(species, diameters, sigma, side, x, count, tries):
+    """Place bubble `count` uniformly in [r, side - r]^2 at least sigma_ij from bubbles 0..count-1.
+    Returns False if `tries` attempts fail."""
+    radius = 0.5 * diameters[species[count]]
+    for _ in range(tries):
+        px = radius + (side - 2 * radius) * np.random.random()
+        py = radius + (side - 2 * radius) * np.random.random()
+        ok = True
+        for j in range(count):
+            dx = px - x[2 * j]
+            dy = py - x[2 * j + 1]
+            if dx * dx + dy * dy < sigma[species[count], species[j]] ** 2:
+                ok = False
+                break
+        if ok:
+            x[2 * count] = px
+            x[2 * count + 1] = py
+            return True
+    return False
+
+
+@njit(cache=True)
+def cooling_runs(seeds, species, sigma, eps, r_cut, m, n, diameters, side, closed, t0, rate, dt, gamma):
+    """Protocol 1 for one seed each: random non-overlapping positions in the cell,
+    Gaussian velocities at t0, cooled to 0 at `rate`.  Returns final x, shape (M, 2N)
+    (ok[k] False if the bubbles could not be placed)."""
+    M = seeds.shape[0]
+    N = species.shape[0]
+    out = np.empty((M, 2 * N))
+    ok = np.ones(M, dtype=np.bool_)
+    n_steps = int(np.ceil(t0 / (rate * dt)))
+    for k in range(M):
+        np.random.seed(seeds[k])
+        x = np.zeros(2 * N)
+        out[k] = 0.0
+        for i in range(N):
+            if not random_placement(species, diameters, sigma, side, x, i, 10000):
+                ok[k] = False
+                break
+        if not ok[k]:
+            continue
+        v = np.sqrt(t0) * np.random.standard_normal(2 * N)
+        langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side if closed else 0.0,
+                 t0, rate, n_steps, dt, gamma)
+        out[k] = x
+    return out, ok
+
+
+@njit(cache=True)
+def insertion_runs(seeds, orders, sigma, eps, r_cut, m, n, diameters, side, t0, rate, dt, gamma):
+    """Protocol 2: bubbles inserted one at a time in order orders[k] (species of each
+    insertion, shape (M, N)) at random non-overlapping positions in the closed cell,
+    each with kinetic energy t0 (speed sqrt(2 t0), random direction), every insertion
+    followed by cooling from t0 to 0 at `rate`.  Returns final x with the bubbles
+    reordered S first (the catalogue's species order), shape (M, 2N), and ok flags."""
+    M = seeds.shape[0]
+    N = orders.shape[1]
+    out = np.empty((M, 2 * N))
+    ok = np.ones(M, dtype=np.bool_)
+    n_steps = int(np.ceil(t0 / (rate * dt)))
+    for k in range(M):
+        np.random.seed(seeds[k])
+        species = orders[k].copy()
+        x = np.zeros(2 * N)
+        v = np.zeros(2 * N)
+        out[k] = 0.0
+        for count in range(N):
+            if not random_placement(species, diameters, sigma, side, x, count, 10000):
+                ok[k] = False
+                break
+            phi = 2.0 * np.pi * np.random.random()
+            speed = np.sqrt(2.0 * t0)
+            v[2 * count] = speed * np.cos(phi)
+            v[2 * count + 1] = speed * np.sin(phi)
+            a = count + 1
+            langevin(x[:2 * a], v[:2 * a], species[:a], sigma, eps, r_cut, m, n, diameters, side,
+                     t0, rate, n_steps, dt, gamma)
+        if not ok[k]:
+            continue
+        # reorder to S first (stable), as the catalogue's species arrays are
+        j = 0
+        for s in range(2):
+            for i in range(N):
+                if species[i] == s:
+                    out[k, 2 * j] = x[2 * i]
+                    out[k, 2 * j + 1] = x[2 * i + 1]
+                    j += 1
+    return out, ok
+
+
+@njit(cache=True)
+def equilibrium_snapshots(seed, x0, species, sigma, eps, r_cut, m, n, diameters, side, T, burn_in, interval,
+                          count, dt, gamma):
+    """Constant-temperature BAOAB in the closed cell (side > 0) from x0 (2N,): `burn_in` steps,
+    then `count` snapshots `interval` steps apart.  Returns snapshots (count, 2N)."""
+    seed_numba(seed)
+    D = x0.shape[0]
+    x = x0.copy()
+    v = np.sqrt(T) * np.random.standard_normal(D)
+    langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, T, 0.0, burn_in, dt, gamma)
+    out = np.empty((count, D))
+    for k in range(count):
+        langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, T, 0.0, interval, dt, gamma)
+        out[k] = x
+    return out
