@@ -178,13 +178,13 @@ class SurveySettings(_Settings):
     (enumerate.neighbourhood) displaces every catalogued minimum `perturbations` times by
     Gaussians of std `perturbation_step` (sigma_LL), and every new minimum in turn
     (perturbations = 0: no third search); its copies descend with centroid pull
-    `perturbation_pull` (default none: with the chains' pull the survey never reached some
-    minima beside catalogued ones that it reaches without, docs/performance.md).  Every trial
+    `perturbation_pull` (default none: with the chains' pull the survey misses some minima
+    beside catalogued ones that it reaches without; benchmarks/survey_outcomes.py).  Every trial
     of the three searches minimises with the catalogue's minimiser except that L-BFGS hands
     over to Newton at max|grad| < `newton_from` (the catalogue's: 1e-6): the check only has
-    to find minima, each is
-    polished to the catalogue's gradient tolerance and MS-tested as before, and Newton from
-    1e-2 reaches the minimum the catalogue's minimiser reaches (docs/performance.md).
+    to find minima, each is polished to the catalogue's gradient tolerance and MS-tested as
+    before, and Newton from 1e-2 reaches the minimum the catalogue's minimiser reaches
+    (benchmarks/newton_from.py).
 
     The survey also displaces each minimum along each of its 2N - 3 normal modes (the
     eigenvectors of its Hessian off the rigid-body modes), both ways, by each of

@@ -64,7 +64,7 @@ TEXT_FIELDS = ("class", "certificate", "parents", "found_by")
 
 
 def minima_arrays(minima: list[Cluster], n: int) -> dict:
-    """The fields of K minima of n bubbles, stacked: the catalogue file's datasets (catalog.py)
+    """The fields of K minima of n bubbles, stacked: the catalogue file's datasets (landscape.storage.hdf5)
     and what a growth worker sends its parent (a dozen objects in all instead of some fifteen
     per minimum).  positions (K, n, 2), species (K, n) int8, contacts (K, n, n) uint8 (the
     adjacency), hessian_eigenvalues (K, 2n); index, variant, n_contacts (K,) int64; energy,

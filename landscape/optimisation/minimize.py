@@ -1,5 +1,5 @@
 """Tight energy minimisation: L-BFGS with a capped, backtracking line search,
-then Newton polish on the analytic Hessian.  Conventions as in energy.py.
+then Newton polish on the analytic Hessian.  Conventions as in landscape.potentials.energy.
 
 Why two stages: L-BFGS is robust far from a minimum, but its Armijo test loses
 meaning once energy changes reach round-off (|grad| ~ 1e-7); Newton steps on
@@ -8,7 +8,7 @@ then take max|grad| from ~1e-6 to ~1e-13 in two or three steps.  Where L-BFGS
 hands over is `newton_from` (MinimiserSettings): 1e-6 for the catalogue's
 minimiser, every stored sample's; the completeness check's trials hand over at
 1e-2 (SurveySettings.newton_from), where Newton, a few steps more, replaces about
-twenty L-BFGS iterations and reaches the same minimum (docs/performance.md).
+twenty L-BFGS iterations and reaches the same minimum (benchmarks/newton_from.py).
 
 The truncated potential jumps at r_cut.  A line search refuses a step that
 pulls a pair outward across r_cut (the energy jumps up), so the minimiser can

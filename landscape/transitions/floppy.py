@@ -13,7 +13,7 @@ The walk: the floppy direction is the null vector of the rigidity matrix of the 
 (rows: d(r_ab^2)/dx / 2) stacked with the rigid-body modes; each step moves the largest
 bubble displacement by `step` along it (the sign keeping r_ij growing at the start, then the
 previous direction), and Gauss-Newton returns the kept contacts to their lengths (to 1e-13
-in r^2).  Conventions as in energy.py.
+in r^2).  Conventions as in landscape.potentials.energy.
 """
 from __future__ import annotations
 

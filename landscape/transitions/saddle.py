@@ -15,7 +15,7 @@ The followed mode is the one that overlaps most with the previous step's
 trust radius, which grows after steps that keep the followed eigenvalue's
 sign and shrinks otherwise.  Once the followed eigenvalue is negative and
 max|grad| < 1e-6, Newton steps on all non-rigid modes converge to max|grad| <
-gtol.  Conventions as in energy.py.  Whether the point found is a transition
+gtol.  Conventions as in landscape.potentials.energy.  Whether the point found is a transition
 state (exactly one negative eigenvalue, three zero modes) is judged by
 landscape.transitions.search, not here.
 """
