@@ -12,7 +12,8 @@ def add_arguments(p):
                    help="exponent pairs m,n (default 12,6 15,8 20,10 30,50)")
     p.add_argument("--mixing", default="jkr", help="mixing rule (default jkr)")
     p.add_argument("--catalogs", default="catalogs", help="folder of catalogues to use (default catalogs)")
-    p.add_argument("--out", default=None, help="figure file (default gap_<composition>_<mixing>.png)")
+    p.add_argument("--out", default=None,
+                   help="figure file (default gap_<composition>_<mixing>.png in the current folder; the path is printed)")
     add_workers(p)
 
 

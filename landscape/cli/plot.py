@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import sys
 
 KINDS = ["energy-probability", "counts", "gallery", "potential", "probabilities", "disconnectivity", "thermo",
          "explain", "saturation"]
@@ -15,7 +16,9 @@ def add_arguments(p):
                         "disconnectivity (the transition-state network; --sample colours it), thermo (p_i(T), C(T)), "
                         "explain (predictions against --sample), saturation (the completeness check's searches; "
                         "--composition, or every checked composition of --n)")
-    p.add_argument("--composition", default=None, help="gallery, energy-probability, probabilities: e.g. 3S3L")
+    p.add_argument("--composition", default=None,
+                   help="the composition, e.g. 3S3L: needed by gallery, energy-probability, probabilities, "
+                        "disconnectivity, thermo and explain; saturation: one composition instead of --n")
     p.add_argument("--sample", default=None,
                    help="energy-probability: the sample (default: the last by name); disconnectivity: colour by it")
     p.add_argument("--samples", default=None, help="probabilities: NAME or CATALOG:NAME, comma separated")
@@ -23,7 +26,8 @@ def add_arguments(p):
                    help="counts: more catalogues (comma separated) drawn beside this one against N")
     p.add_argument("--n", type=int, default=None, help="saturation: every checked composition of this N "
                                                        "(default: the largest checked N)")
-    p.add_argument("--out", default=None, help="figure file, .png, .svg or .pdf (default <catalog>_<kind>.png)")
+    p.add_argument("--out", default=None, help="figure file, .png, .svg or .pdf (default <catalog>_<composition>_<kind>.png in the current "
+                        "folder; the path is printed)")
 
 
 def _wrote(out: str) -> int:
@@ -105,5 +109,9 @@ def run(args) -> int:
         plots.probabilities(catalog, entry, series, out)
         return _wrote(out)
     out = args.out or f"{stem}_{entry.name}_gallery.png"
+    if len(entry.clusters) > plots.GALLERY_LARGE:
+        seconds, size = plots.gallery_cost(entry)
+        print(f"note: a gallery of {len(entry.clusters)} clusters: about {seconds:.0f} s and "
+              f"{size / 1e6:.0f} MB as PNG; `clusters html` shows them page by page", file=sys.stderr)
     plots.gallery(catalog, entry, out)
     return _wrote(out)

@@ -8,7 +8,7 @@ import sys
 
 from landscape.cli._common import format_table
 
-KEYS = ["n", "composition", "index", "energy_per_bubble", "n_contacts", "class", "certificate"]
+KEYS = ["n", "composition", "index", "energy_per_bubble", "n_contacts", "class", "ambiguous", "certificate"]
 TS_KEYS = ["n", "composition", "ts", "energy", "negative_eigenvalue", "from", "to", "barrier_from", "barrier_to",
            "degenerate", "rearrangement", "found_by"]
 

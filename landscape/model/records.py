@@ -328,7 +328,7 @@ FOUND_BY = (("by_bh", "basin_hopping"), ("by_q", "quench"), ("by_nb", "neighbour
 
 def count_rows(catalog: Catalog) -> tuple[list[str], list[list]]:
     """(headers, rows) of the counts table: per composition the clusters by contact class, the
-    extra same-label variants, and how many minima (clusters and variants) growth did not find,
+    extra same-label variants, the clusters flagged ambiguous by the MS test, and how many minima (clusters and variants) growth did not find,
     by what found them (FOUND_BY)."""
     rows = []
     for n in catalog.levels():
@@ -336,6 +336,6 @@ def count_rows(catalog: Catalog) -> tuple[list[str], list[list]]:
             c = e.class_counts()
             found_by = [m.found_by for m in e.all_minima()]
             rows.append([n, e.name, len(e.clusters), c["isostatic"], c["hyperstatic"], c["hypostatic"],
-                         len(e.variants)] + [found_by.count(k) for _, k in FOUND_BY])
-    return (["N", "composition", "total", "isostatic", "hyperstatic", "hypostatic", "variants"]
+                         len(e.variants), sum(m.ambiguous for m in e.clusters)] + [found_by.count(k) for _, k in FOUND_BY])
+    return (["N", "composition", "total", "isostatic", "hyperstatic", "hypostatic", "variants", "ambiguous"]
             + [column for column, _ in FOUND_BY], rows)

@@ -47,13 +47,13 @@ def extxyz_frame(entry, c, diameters) -> str:
 
 def cluster_record(entry, cluster, sample=None) -> dict:
     """One cluster as plain values (what `clusters query` and the JSON export show):
-    n, composition, index, energy_per_bubble, n_contacts, class, certificate,
-    positions [[x, y], ...], species ["S", "L", ...], found_by, and with a Sample its
-    probability and stderr."""
+    n, composition, index, energy_per_bubble, n_contacts, class, ambiguous (a Hessian
+    eigenvalue inside the MS test's ambiguity window), certificate, positions [[x, y], ...],
+    species ["S", "L", ...], found_by, and with a Sample its probability and stderr."""
     c = cluster
     record = {"n": entry.n, "composition": entry.name, "index": c.index,
               "energy_per_bubble": c.energy_per_bubble, "n_contacts": c.n_contacts,
-              "class": c.contact_class, "certificate": c.certificate,
+              "class": c.contact_class, "ambiguous": c.ambiguous, "certificate": c.certificate,
               "positions": c.positions.tolist(),
               "species": [SPECIES_NAMES[s] for s in c.species], "found_by": c.found_by}
     if sample is not None:

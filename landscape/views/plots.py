@@ -181,6 +181,17 @@ def draw_cluster(ax, cluster, potential, gap_threshold: float = 0.45, title: str
         ax.set_title(title, fontsize=7)
 
 
+# a raster gallery's rough cost per panel (benchmarks/figures.py measures it): a warning threshold
+GALLERY_LARGE = 300
+GALLERY_COST = {"seconds": 0.07, "bytes": 20e3}
+
+
+def gallery_cost(entry: CompositionEntry) -> tuple[float, float]:
+    """(seconds, bytes), roughly, that a PNG gallery of the entry takes (GALLERY_COST per panel)."""
+    k = len(entry.clusters)
+    return k * GALLERY_COST["seconds"], k * GALLERY_COST["bytes"]
+
+
 def gallery(catalog: Catalog, entry: CompositionEntry, out: str, columns: int = 6):
     """Every cluster of one composition, in index order, one panel each."""
     K = len(entry.clusters)

@@ -26,7 +26,7 @@ def counts_rows(text):
     rows = {}
     for line in text.splitlines():
         parts = line.split()
-        if len(parts) == 12 and parts[0].isdigit():
+        if len(parts) == 13 and parts[0].isdigit():
             rows[parts[1]] = [int(v) for v in parts[2:]]
     return rows
 
@@ -50,10 +50,27 @@ def test_counts_say_which_search_found_what_growth_missed(capsys):
     entries = read_catalog(SHIPPED_12_6).at(8)
     for e in entries:
         found_by = [m.found_by for m in e.all_minima()]
-        assert rows[e.name][5:] == [found_by.count(k) for _, k in FOUND_BY]
+        assert rows[e.name][6:] == [found_by.count(k) for _, k in FOUND_BY]
         # every minimum is growth's or one of the searches'
-        assert rows[e.name][0] + rows[e.name][4] == found_by.count("growth") + sum(rows[e.name][5:])
-    assert sum(rows[e.name][5] for e in entries) > 0      # N = 8 holds minima growth missed
+        assert rows[e.name][0] + rows[e.name][4] == found_by.count("growth") + sum(rows[e.name][6:])
+    assert sum(rows[e.name][6] for e in entries) > 0      # N = 8 holds minima growth missed
+
+
+def test_counts_and_query_show_the_clusters_the_ms_test_flags_ambiguous(capsys):
+    import json
+    from landscape.storage.hdf5 import read_catalog, shipped_catalogs
+    flagged = 0
+    for name, path in shipped_catalogs().items():
+        catalog = read_catalog(path)
+        _, out, _ = run(capsys, "counts", path)
+        rows = counts_rows(out)
+        for e in catalog.entries.values():
+            assert rows[e.name][5] == sum(c.ambiguous for c in e.clusters), (name, e.name)
+            flagged += rows[e.name][5]
+        _, out, _ = run(capsys, "query", path, "--n", "8", "--format", "json")
+        shown = {(r["composition"], r["index"]) for r in json.loads(out) if r["ambiguous"]}
+        assert shown == {(e.name, c.index) for e in catalog.at(8) for c in e.clusters if c.ambiguous}, name
+    assert flagged > 0                                   # the shipped files do hold flagged clusters
 
 
 def test_counts_show_the_stored_checks(capsys, tmp_path):
