@@ -1,6 +1,6 @@
 """Catalogue files (HDF5).  One file per (potential, mixing, ratio, cutoff).
 
-Layout (documented in README.md):
+Layout (docs/file-format.md):
   /                      attrs: format, format_version, package_version, created,
                          potential_m, potential_n, mixing, ratio, cutoff, sigma_S, sigma_L,
                          contact_rule, canonical_geometry_rule, index_rule, species_codes,
