@@ -17,7 +17,7 @@ worker, and, reading a survey of k copies off the first k outcomes of each start
 catalogue that any setting reached it finds on average and how often it finds them all.
 Why: a copy costs its descent wherever it ends, and the survey exists for the rare copy
 that ends in a small basin next to its start; this is the table that chose the survey's
-step and pull (docs/performance.md, 2026-12-17).
+step and pull.
 """
 from __future__ import annotations
 

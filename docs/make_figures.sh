@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The figures in README.md, from the shipped catalogues.  Run from the repository root.
+# The figures of README.md and the docs/ guide, from the shipped catalogues.  Run from the repository root.
 set -euo pipefail
 out=docs
 clusters plot catalogs/lj12-6_jkr.h5 --kind gallery --composition 3S3L --out $out/gallery_3S3L_lj12-6_jkr.png

@@ -213,6 +213,10 @@ class CompositionEntry:
     def name(self) -> str:
         return composition_name(self.n_s, self.n_l)
 
+    def __repr__(self) -> str:
+        return (f"CompositionEntry({self.name}: {len(self.clusters)} clusters, {len(self.variants)} variants, "
+                f"{len(self.samples)} samples, {len(self.transition_states)} transition states)")
+
     @property
     def n(self) -> int:
         return self.n_s + self.n_l
@@ -269,6 +273,11 @@ class Catalog:
     @property
     def nmax(self) -> int:
         return max((e.n for e in self.entries.values()), default=0)
+
+    def __repr__(self) -> str:
+        clusters = sum(len(e.clusters) for e in self.entries.values())
+        return (f"Catalog({self.potential.name()}, N = {min(self.levels(), default=0)}..{self.nmax}, "
+                f"{len(self.entries)} compositions, {clusters} clusters)")
 
     def levels(self) -> list[int]:
         return sorted({e.n for e in self.entries.values()})

@@ -66,7 +66,7 @@ def test_stall_on_cutoff_step_is_rejected_by_gradient_test():
 def test_newton_from_1e_2_reaches_the_minimum_of_the_catalogues_minimiser(mn):
     # the completeness check's trials hand over to Newton at max|grad| < 1e-2 instead of 1e-6
     # (SurveySettings.newton_from): the same minimum, as tightly converged, for nearly every start
-    # (measured on the shipped N = 8 catalogues: docs/performance.md)
+    # (measured on the shipped N = 8 catalogues: benchmarks/newton_from.py)
     from landscape.optimisation.batch_minimize import quench_batch
     pot = Potential(*mn)
     species = np.array([0, 0, 0, 1, 1, 1, 1], dtype=np.int64)
