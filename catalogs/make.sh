@@ -80,3 +80,7 @@ done
 for name in lj12-6_cubic lj12-6_uniform lj15-8_jkr lj20-10_jkr; do
     for n in 3 4 5 6; do clusters connect "catalogs/$name.h5" --n $n --seed 1 --quiet; done
 done
+# every file re-checked from its own positions, descents from every transition state included
+for name in lj12-6_jkr lj15-8_jkr lj20-10_jkr lj30-50_jkr lj12-6_cubic lj12-6_uniform; do
+    clusters verify "catalogs/$name.h5" --deep --quiet
+done

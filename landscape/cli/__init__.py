@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import shlex
 import signal
 import sys
 from concurrent.futures.process import BrokenProcessPool
@@ -40,6 +41,8 @@ COMMANDS = {
     "thermo": ("thermo", "harmonic-superposition occupation probabilities and heat capacity against T"),
     "kinetics": ("kinetics", "master equation on the transition-state network, cooled from T0 to 0"),
     "explain": ("explain", "measured probabilities beside the equilibrium, basin-volume and kinetic predictions"),
+    "rates": ("rates", "first-passage times and rate constants between clusters, by graph transformation"),
+    "verify": ("verify", "recompute every stored number of a catalogue from its positions and report what does not hold"),
 }
 
 
@@ -116,7 +119,9 @@ def main(argv: list[str] | None = None, restore_signals: bool = True) -> int:
             parser.print_help()
             return 0
         _resolve_catalogs(args)
-        code = args.run(args)
+        from landscape.storage.provenance import command
+        with command("clusters " + shlex.join(argv)):      # what every write of this command records
+            code = args.run(args)
         if _received:      # a signal some library swallowed: the work is done, but it was asked to stop
             return _answer_signal(_received[-1])
         return code

@@ -38,6 +38,7 @@ import numpy as np
 
 from landscape import __version__
 from landscape.storage.atomic import atomic_file
+from landscape.storage.provenance import extended
 from landscape.model.records import (FRAGMENTED, MINIMUM, MISSING, STAT_KEYS, TEXT_FIELDS, UNSTABLE, Catalog, Cluster,
                                CompositionEntry, End, Sample, TransitionState, minima_arrays, minima_from_arrays)
 from landscape.model.composition import composition_name, parse_composition
@@ -49,9 +50,9 @@ from landscape.potentials.pair import Potential
 from landscape.settings import GrowthSettings
 
 FORMAT = "bubble-clusters catalogue"
-FORMAT_VERSION = 2   # 2: transition_states/ groups (files of version 1 read as without them)
+FORMAT_VERSION = 3   # 2: transition_states/ groups; 3: a Fletcher-32 checksum on every non-empty
+                     # dataset, text as fixed-width ASCII, and the `provenance` history
 INDEX_RULE = "1, 2, ... by ascending U/N (rounded to 1e-9), ties by certificate"
-_STR = h5py.string_dtype()
 
 
 def _read_array(group: h5py.Group, name: str) -> np.ndarray:
@@ -61,14 +62,24 @@ def _read_array(group: h5py.Group, name: str) -> np.ndarray:
     dataset = h5py.h5d.open(group.id, name.encode())
     out = np.empty(dataset.shape, dtype=dataset.dtype)
     if out.size:
-        dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
+        try:
+            dataset.read(h5py.h5s.ALL, h5py.h5s.ALL, out)
+        except OSError:
+            raise InputError(f"{group.file.filename}:{group.name.rstrip('/')}/{name}: its data fail their checksum "
+                             "or cannot be read: the file is damaged (restore it from a copy)") from None
     return out
+
+
+def _put(group: h5py.Group, name: str, values, **options) -> None:
+    """One dataset, with a Fletcher-32 checksum (HDF5 checks it on every read) unless empty."""
+    values = np.asarray(values)
+    group.create_dataset(name, data=values, fletcher32=values.size > 0, **options)
 
 
 def _put_text(group: h5py.Group, name: str, texts: list[str]) -> None:
     """ASCII strings as one fixed-width array: variable-length strings cost each dataset a
     heap of its own, most of the file for a catalogue of many small compositions."""
-    group[name] = np.array([t.encode("ascii") for t in texts], dtype=f"S{max([len(t) for t in texts] + [1])}")
+    _put(group, name, np.array([t.encode("ascii") for t in texts], dtype=f"S{max([len(t) for t in texts] + [1])}"))
 
 
 def _write_minima(group: h5py.Group, minima: list[Cluster], n: int):
@@ -77,11 +88,11 @@ def _write_minima(group: h5py.Group, minima: list[Cluster], n: int):
             _put_text(group, name, values)
         elif name == "contacts" and len(minima) >= 64:
             # 0/1 matrices: gzip shrinks them about tenfold (the float arrays do not gain)
-            group.create_dataset(name, data=values, compression="gzip", compression_opts=4)
+            _put(group, name, values, compression="gzip", compression_opts=4)
         else:
-            group[name] = values
+            _put(group, name, values)
         if name == "energy":
-            group["energy_per_bubble"] = np.array([c.energy_per_bubble for c in minima], dtype=float)
+            _put(group, "energy_per_bubble", np.array([c.energy_per_bubble for c in minima], dtype=float))
 
 
 def _read_minima(d: dict) -> list[Cluster]:
@@ -97,13 +108,13 @@ def _write_sample(group: h5py.Group, sample: Sample, n: int):
     a["n_fragmented"], a["n_unknown"] = sample.n_fragmented, sample.n_unknown
     a["n_not_placed"] = sample.n_not_placed
     a["created"] = sample.created
-    group["index"] = np.arange(1, sample.counts.shape[0] + 1)
-    group["count"] = sample.counts.astype(np.int64)
-    group["probability"] = sample.probability
-    group["stderr"] = sample.stderr
+    _put(group, "index", np.arange(1, sample.counts.shape[0] + 1))
+    _put(group, "count", sample.counts.astype(np.int64))
+    _put(group, "probability", sample.probability)
+    _put(group, "stderr", sample.stderr)
     unknown = sample.unknown_positions if sample.unknown_positions is not None else np.zeros((0, n, 2))
-    group["unknown_positions"] = unknown
-    group.create_dataset("unknown_certificates", data=list(sample.unknown_certificates), dtype=_STR)
+    _put(group, "unknown_positions", unknown)
+    _put_text(group, "unknown_certificates", list(sample.unknown_certificates))
 
 
 def _read_sample(name: str, group: h5py.Group, n_clusters: int) -> Sample:
@@ -138,24 +149,24 @@ def _write_transition_states(group: h5py.Group, entry) -> None:
     tss, n = entry.transition_states, entry.n
     T = len(tss)
     group.attrs.update({f"connect_{k}": v for k, v in entry.connect.items()})
-    group["positions"] = np.array([t.positions for t in tss]).reshape(T, n, 2)
-    group["species"] = np.array([t.species for t in tss], dtype=np.int8).reshape(T, n)
-    group["energy"] = np.array([t.energy for t in tss], dtype=float)
-    group["hessian_eigenvalues"] = np.array([t.eigenvalues for t in tss]).reshape(T, 2 * n)
-    group["negative_eigenvalue"] = np.array([t.negative_eigenvalue for t in tss], dtype=float)
-    group["gradient_max"] = np.array([t.gradient_max for t in tss], dtype=float)
-    group.create_dataset("certificate", data=[t.certificate for t in tss], dtype=_STR)
+    _put(group, "positions", np.array([t.positions for t in tss]).reshape(T, n, 2))
+    _put(group, "species", np.array([t.species for t in tss], dtype=np.int8).reshape(T, n))
+    _put(group, "energy", np.array([t.energy for t in tss], dtype=float))
+    _put(group, "hessian_eigenvalues", np.array([t.eigenvalues for t in tss]).reshape(T, 2 * n))
+    _put(group, "negative_eigenvalue", np.array([t.negative_eigenvalue for t in tss], dtype=float))
+    _put(group, "gradient_max", np.array([t.gradient_max for t in tss], dtype=float))
+    _put_text(group, "certificate", [t.certificate for t in tss])
     for side in (0, 1):
-        group.create_dataset(f"end{side}_kind", data=[t.ends[side].kind for t in tss], dtype=_STR)
-        group[f"end{side}_index"] = np.array([t.ends[side].index for t in tss], dtype=np.int64)
-        group[f"end{side}_variant"] = np.array([t.ends[side].variant for t in tss], dtype=np.int64)
-        group[f"end{side}_energy"] = np.array([t.ends[side].energy for t in tss], dtype=float)
-    group["degenerate"] = np.array([t.degenerate for t in tss], dtype=bool)
-    group.create_dataset("broken", data=[contact_names(t.broken, t.species) for t in tss], dtype=_STR)
-    group.create_dataset("made", data=[contact_names(t.made, t.species) for t in tss], dtype=_STR)
-    group.create_dataset("found_by", data=[t.found_by for t in tss], dtype=_STR)
-    group["step_agrees"] = np.array([t.step_agrees for t in tss], dtype=bool)
-    group["first_start"] = np.array([t.first_start for t in tss], dtype=np.int64)
+        _put_text(group, f"end{side}_kind", [t.ends[side].kind for t in tss])
+        _put(group, f"end{side}_index", np.array([t.ends[side].index for t in tss], dtype=np.int64))
+        _put(group, f"end{side}_variant", np.array([t.ends[side].variant for t in tss], dtype=np.int64))
+        _put(group, f"end{side}_energy", np.array([t.ends[side].energy for t in tss], dtype=float))
+    _put(group, "degenerate", np.array([t.degenerate for t in tss], dtype=bool))
+    _put_text(group, "broken", [contact_names(t.broken, t.species) for t in tss])
+    _put_text(group, "made", [contact_names(t.made, t.species) for t in tss])
+    _put_text(group, "found_by", [t.found_by for t in tss])
+    _put(group, "step_agrees", np.array([t.step_agrees for t in tss], dtype=bool))
+    _put(group, "first_start", np.array([t.first_start for t in tss], dtype=np.int64))
 
 
 def _read_transition_states(group: h5py.Group, entry: CompositionEntry):
@@ -214,7 +225,7 @@ def write_catalog(catalog: Catalog, path: str) -> None:
     and SIGTERM wait for the write).  A file it replaces keeps its permissions."""
     try:
         with atomic_file(path, defer=True) as tmp:
-            with h5py.File(tmp, "w") as f:
+            with h5py.File(tmp, "w", libver=("v110", "latest")) as f:   # single-chunk datasets: no B-tree each
                 p = catalog.potential
                 a = f.attrs
                 a["format"] = FORMAT
@@ -233,6 +244,7 @@ def write_catalog(catalog: Catalog, path: str) -> None:
                 for key, value in catalog.settings.as_dict().items():
                     a[f"growth_{key}"] = value
                 a["nmax"] = catalog.nmax
+                a["provenance"] = json.dumps(extended(catalog.meta.get("provenance", [])))
                 for entry in sorted(catalog.entries.values(), key=lambda e: (e.n, -e.n_s)):
                     g = f.create_group(f"N{entry.n}/{entry.name}")
                     counts = entry.class_counts()
@@ -352,8 +364,10 @@ def read_catalog(path: str) -> Catalog:
                                   float(a["ratio"]), math.inf if math.isinf(cutoff) else cutoff)
             settings = GrowthSettings.from_dict({k[len("growth_"):]: _plain(v) for k, v in a.items()
                                                  if k.startswith("growth_")})
-            catalog = Catalog(potential, settings, meta={"created": _text(a["created"]),
-                                                         "package_version": _text(a["package_version"])})
+            catalog = Catalog(potential, settings, meta={
+                "created": _text(a["created"]), "package_version": _text(a["package_version"]),
+                "format_version": version, "checksums": version >= 3,
+                "provenance": json.loads(_text(a["provenance"])) if "provenance" in a else []})
             for level_name, level in f.items():
                 if not isinstance(level, h5py.Group) or not level_name.startswith("N"):
                     raise InputError(f"{path}:/{level_name} is not a size group (N2, N3, ...)")
@@ -371,11 +385,15 @@ def read_catalog(path: str) -> Catalog:
                             entry.transition_states, entry.connect = _read_transition_states(
                                 g["transition_states"], entry)
                         except InputError as exc:
+                            if str(exc).startswith(path):
+                                raise
                             raise InputError(f"{path}:/{level_name}/{name}/transition_states{exc}") from None
                     for sname, sg in g.get("samples", {}).items():
                         try:
                             entry.samples[sname] = _read_sample(sname, sg, len(entry.clusters))
                         except InputError as exc:
+                            if str(exc).startswith(path):
+                                raise
                             raise InputError(f"{path}:/{level_name}/{name}/{exc}") from None
                     catalog.entries[(n_s, n_l)] = entry
             return catalog

@@ -72,6 +72,36 @@ def _same_end(a: End, b: End) -> bool:
     return True
 
 
+def descent_ends(x: np.ndarray, species: np.ndarray, classifier: Classifier, settings: ConnectSettings,
+                 step: float) -> list[End]:
+    """Where the two descents from the TS at x (2N,) end: a step of `step` along -/+ its
+    negative mode, then the tight minimisation and the catalogue's look-up."""
+    _, vectors = projected_modes(x, species, *classifier.potential.tables())
+    v = vectors[:, 0]
+    return [_end(_descend(x, sign * v, step, classifier, species, settings.descent_max_step)[1])
+            for sign in (-1.0, 1.0)]
+
+
+def polish_stationary(x: np.ndarray, species: np.ndarray, potential, gradient_tol: float, zero_tol: float,
+                      steps: int = 4):
+    """(x, U, max|grad|) after up to `steps` Newton steps on the full Hessian (its zero modes
+    left out), stopping below gradient_tol / 10.  A stationary point found in one frame keeps
+    max|grad| < gradient_tol only to round-off once rotated and relabelled into the canonical
+    frame; this polishes it there, where it is stored.  x: (2N,)."""
+    from landscape.potentials.energy import energy, gradient
+    from landscape.potentials.hessian import hessian
+    tables = potential.tables()
+    x = x.copy()
+    for _ in range(steps):
+        g = gradient(x, species, *tables)
+        if np.abs(g).max() < gradient_tol / 10:
+            break
+        w, V = np.linalg.eigh(hessian(x, species, *tables))
+        keep = np.abs(w) > zero_tol * np.abs(w).max()
+        x = x - V[:, keep] @ ((V[:, keep].T @ g) / w[keep])
+    return x, float(energy(x, species, *tables)), float(np.abs(gradient(x, species, *tables)).max())
+
+
 def judge_and_connect(x: np.ndarray, u: float, gmax: float, species: np.ndarray, classifier: Classifier,
                       settings: ConnectSettings, found_by: str, first_start: int) -> TransitionState | None:
     """The TS at x (2N,) with its two descents, or None if x is not a transition state."""
@@ -81,7 +111,17 @@ def judge_and_connect(x: np.ndarray, u: float, gmax: float, species: np.ndarray,
     neg, zero, _, w = hessian_index(x, species, potential, classifier.minimiser.zero_tol)
     if neg != 1 or zero != 3:
         return None
-    values, vectors = projected_modes(x, species, *potential.tables())
+    # stored in the canonical frame, polished there, and descended from exactly what is stored,
+    # so that a later check (analysis.verify) reproduces the ends from the file
+    N = species.shape[0]
+    label, order, canonical = canonical_form(x.reshape(N, 2), species,
+                                             contact_matrix(x.reshape(N, 2), species, potential))
+    tol = classifier.minimiser
+    species = species[order].copy()
+    x, u, gmax = polish_stationary(canonical.ravel(), species, potential, tol.gradient_tol, tol.zero_tol)
+    if not gmax < tol.gradient_tol:
+        return None
+    _, vectors = projected_modes(x, species, *potential.tables())
     v = vectors[:, 0]
     ends, checks, configs = [], [], []
     for sign in (-1.0, 1.0):
@@ -90,13 +130,10 @@ def judge_and_connect(x: np.ndarray, u: float, gmax: float, species: np.ndarray,
         configs.append(y)
         checks.append(_end(_descend(x, sign * v, settings.check_step, classifier, species,
                                     settings.descent_max_step)[1]))
-    N = species.shape[0]
-    adjacency = contact_matrix(x.reshape(N, 2), species, potential)
-    label, order, canonical = canonical_form(x.reshape(N, 2), species, adjacency)
-    a0 = contact_matrix(configs[0].reshape(N, 2), species, potential)[np.ix_(order, order)]
-    a1 = contact_matrix(configs[1].reshape(N, 2), species, potential)[np.ix_(order, order)]
+    a0 = contact_matrix(configs[0].reshape(N, 2), species, potential)
+    a1 = contact_matrix(configs[1].reshape(N, 2), species, potential)
     pairs = [(i, j) for i in range(N) for j in range(i + 1, N)]
-    return TransitionState(canonical, species[order].copy(), float(u), label, w, float(gmax), tuple(ends),
+    return TransitionState(x.reshape(N, 2), species, u, label, w, gmax, tuple(ends),
                            [p for p in pairs if a0[p] and not a1[p]], [p for p in pairs if a1[p] and not a0[p]],
                            found_by, all(_same_end(e, c) for e, c in zip(ends, checks)), first_start)
 

@@ -110,7 +110,7 @@ def test_query_json(capsys):
     assert code == 0 and len(records) == 24
     first = records[0]
     assert set(first) == {"n", "composition", "index", "energy_per_bubble", "n_contacts", "class",
-                          "certificate", "positions", "species", "found_by"}
+                          "ambiguous", "certificate", "positions", "species", "found_by"}
     assert first["species"] == ["S", "S", "S", "L", "L", "L"] and len(first["positions"]) == 6
     assert [r["index"] for r in records] == list(range(1, 25))
 

@@ -42,6 +42,7 @@ def test_every_command_with_only_its_required_arguments(capsys, fresh, tmp_path,
         ["export", c, "--format", "csv", "--out", "x.csv"], ["html", c, "--out", "site"],
         ["identify", c, "m.csv"], ["gap"],
         ["plot", c, "--kind", "potential"], ["plot", c, "--kind", "counts"], ["plot", c, "--kind", "saturation"],
+        ["verify", c], ["rates", c, "--composition", "3S3L", "--from", "1", "--to", "2"],
     ]
     for argv in works:
         code, out, err = answer(capsys, argv)
