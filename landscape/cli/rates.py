@@ -14,6 +14,9 @@ def add_arguments(p):
     p.add_argument("--temperatures", default="0.1", help="k_B T in eps_LL: one value, a comma list or "
                                                          "FIRST:LAST:COUNT (default 0.1)")
     p.add_argument("--format", default="table", choices=["table", "json"], help="output format (default table)")
+    p.add_argument("--committors", action="store_true",
+                   help="also, at the first temperature, the probability from each other cluster of reaching "
+                        "the --to set before the --from set, and the direct transition states between the sets")
 
 
 def _indices(text: str, option: str) -> list[int]:
@@ -31,7 +34,8 @@ def run(args) -> int:
     from landscape.storage.addresses import one_entry
     from landscape.storage.hdf5 import read_catalog
     from landscape.thermodynamics.harmonic import parse_temperatures
-    from landscape.thermodynamics.rates import first_passage, first_passage_linear, members, network
+    from landscape.thermodynamics.rates import (committors, direct_rates, first_passage, first_passage_linear,
+                                                members, network)
 
     catalog = read_catalog(args.catalog)
     entry = one_entry(catalog, args.composition, args.catalog)
@@ -50,8 +54,20 @@ def run(args) -> int:
                      "k_nss_forward": forward.rate_nss, "k_nss_backward": backward.rate_nss,
                      "k_mfpt_forward": forward.rate, "p_from": forward.p_source, "p_to": backward.p_source,
                      "mfpt_forward_linear_solve": linear, "detailed_balance": balance})
+    extra = {}
+    if args.committors:
+        T0 = rows[0]["T"]
+        net = network(entry, catalog.potential, T0)
+        q = committors(net, members(net, source), members(net, target))
+        best = {}
+        for (index, variant), value in zip(net.keys, q):       # a cluster's own minimum, not its variants
+            if variant == 0:
+                best[index] = value
+        extra = {"T": T0, "committors": {str(i): float(v) for i, v in sorted(best.items())},
+                 "direct": [{"from": a, "to": b, "barrier": e, "k": k}
+                            for a, b, e, k in direct_rates(entry, catalog.potential, source, target, T0)]}
     if args.format == "json":
-        print(json.dumps(rows, indent=1))
+        print(json.dumps({"passages": rows, **({"at_first_temperature": extra} if extra else {})}, indent=1))
         return 0
     keys = list(rows[0])
     print(f"# {entry.name} of {args.catalog}: from {args.source} to {args.target} (forward) and back, "
@@ -60,4 +76,12 @@ def run(args) -> int:
     print("\nmfpt: mean first-passage time (the start set in local equilibrium); k_nss: rate constant that obeys "
           "detailed balance (k_nss p = k_nss' p', the last column is their ratio); mfpt_forward_linear_solve: the "
           "same by a dense solve of the master equation, which loses its digits at low T")
+    if extra:
+        print(f"\n# at T = {extra['T']:g}: committor q = probability of reaching {args.target} before {args.source}")
+        print(format_table(["cluster", "q"], [[i, f"{v:.6g}"] for i, v in extra["committors"].items()]))
+        print(f"\n# transition states leading directly from {args.source} to {args.target}"
+              + ("" if extra["direct"] else ": none"))
+        if extra["direct"]:
+            print(format_table(["from", "to", "barrier", "k"],
+                               [[d["from"], d["to"], f"{d['barrier']:.6g}", f"{d['k']:.6g}"] for d in extra["direct"]]))
     return 0

@@ -143,3 +143,36 @@ def first_passage_linear(net: Network, source: np.ndarray, target: np.ndarray) -
     logw = net.log_peq[source]
     w = np.exp(logw - logw.max())
     return float((w / w.sum()) @ times[[at[int(s)] for s in source]])
+
+
+def committors(net: Network, source: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """q_i, shape (M,): the probability that the network, started in minimum i, reaches the
+    target set before the source set (0 on the source, 1 on the target).  For each other minimum
+    every other one is folded away (graph transformation), which keeps q accurate at low T,
+    where a linear solve for it loses its digits like the first-passage times."""
+    if set(source) & set(target):
+        raise InputError("the source and target sets share a cluster")
+    P0, tau0 = _branching(net.K)
+    q = np.zeros(len(tau0))
+    q[target] = 1.0
+    ends = set(int(k) for k in source) | set(int(k) for k in target)
+    intermediate = [k for k in range(len(tau0)) if k not in ends]
+    for i in intermediate:
+        P, _, kept = eliminate(P0, tau0, [k for k in intermediate if k != i])
+        at = int(np.flatnonzero(kept == i)[0])
+        column = P[:, at]
+        to_target = column[np.isin(kept, target)].sum()
+        to_source = column[np.isin(kept, source)].sum()
+        q[i] = to_target / (to_target + to_source) if to_target + to_source > 0 else np.nan
+    return q
+
+
+def direct_rates(entry: CompositionEntry, potential, source_clusters, target_clusters, T: float,
+                 zero_tol: float = 1e-8) -> list[tuple]:
+    """The HTST rate constant of every single transition state from a source cluster to a
+    target cluster: [(from index, to index, barrier (eps_LL), k (1/time))], lowest barrier first."""
+    minima, rates = rates_of(entry, potential, zero_tol)
+    src, dst = set(int(c) for c in source_clusters), set(int(c) for c in target_clusters)
+    out = [(minima[r.source].index, minima[r.target].index, r.barrier, r.at(T)) for r in rates
+           if minima[r.source].index in src and minima[r.target].index in dst]
+    return sorted(out, key=lambda row: row[2])

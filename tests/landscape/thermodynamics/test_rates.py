@@ -77,3 +77,31 @@ def test_the_command(capsys):
     out = capsys.readouterr().out
     assert "detailed_balance" in out and out.count("\n") > 4
     assert main(["rates", path, "--composition", "3S3L", "--from", "1", "--to", "x"]) == 2
+
+
+def test_committors_on_the_chain_and_against_a_linear_solve(shipped):
+    from landscape.thermodynamics.rates import committors
+    k_ai, k_ia, k_ib, k_bi = 2e-30, 5.0, 3e-15, 0.5
+    q = committors(_chain(k_ai, k_ia, k_ib, k_bi), np.array([0]), np.array([2]))
+    assert q[0] == 0 and q[2] == 1 and q[1] == pytest.approx(k_ib / (k_ia + k_ib), rel=1e-12)
+    catalog, entry = shipped
+    net = network(entry, catalog.potential, 0.3)
+    a, b = members(net, [1]), members(net, [24])
+    q = committors(net, a, b)
+    rest = np.array([k for k in range(len(q)) if k not in set(a) | set(b)])
+    KT = net.K.T
+    rhs = -KT[np.ix_(rest, b)].sum(axis=1)                    # sum_j K[j, i] q_j = 0, q_B = 1, q_A = 0
+    assert q[rest] == pytest.approx(np.linalg.solve(KT[np.ix_(rest, rest)], rhs), rel=1e-8)
+    assert np.all((q >= 0) & (q <= 1))
+
+
+def test_direct_rates_are_the_single_transition_states(shipped):
+    from landscape.thermodynamics.rates import direct_rates
+    catalog, entry = shipped
+    ts = {(e0.index, e1.index) for e0, e1 in (t.ends for t in entry.transition_states)
+          if e0.kind == e1.kind == "minimum" and e0.index != e1.index}
+    a = min(ts)[0]
+    neighbours = sorted({j for i, j in ts if i == a} | {i for i, j in ts if j == a})
+    direct = direct_rates(entry, catalog.potential, [a], neighbours, 0.1)
+    assert direct and all((a, b) in ts or (b, a) in ts for a, b, _, _ in direct)
+    assert [d[2] for d in direct] == sorted(d[2] for d in direct)
