@@ -374,9 +374,16 @@ class EquilibriumSettings(_Settings):
     dt: float = 0.005
     gamma: float = 1.0
     packing: float = 0.3             # area fraction of the closed cell
+    replicas: int = 1                # > 1: replica exchange over a geometric ladder temperature .. t_max
+    t_max: float = 0.5               # the ladder's top, k_B T in eps_LL
 
     def __post_init__(self):
         _number("equilibrium", "temperature", self.temperature, 0.0, 2.0, low_open=True)
+        _number("equilibrium", "replicas", self.replicas, 1, 64, integer=True)
+        _number("equilibrium", "t_max", self.t_max, 0.0, 2.0, low_open=True)
+        if self.replicas > 1 and not self.t_max > self.temperature:
+            raise InputError(f"equilibrium t_max (--t-max) must be above the temperature {self.temperature:g} "
+                             f"for a replica ladder, got {self.t_max:g}")
         _number("equilibrium", "chains", self.chains, 1, 4096, integer=True)
         _number("equilibrium", "interval", self.interval, 1, 10**6, integer=True)
         _number("equilibrium", "burn_in", self.burn_in, 0, 10**8, integer=True)

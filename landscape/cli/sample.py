@@ -35,6 +35,11 @@ def add_arguments(p):
                         f"(default {q.pull}; 0 = none)")
     p.add_argument("--temperature", type=float, default=None, help=f"equilibrium: k_B T, eps_LL (default {e.temperature:g})")
     p.add_argument("--chains", type=int, default=None, help=f"equilibrium: independent trajectories (default {e.chains})")
+    p.add_argument("--replicas", type=int, default=None,
+                   help=f"equilibrium: replica exchange with this many temperatures, geometric from --temperature "
+                        f"to --t-max, in each chain (default {e.replicas}: none)")
+    p.add_argument("--t-max", dest="t_max", type=float, default=None,
+                   help=f"equilibrium: the top of the replica ladder, eps_LL (default {e.t_max:g})")
     p.add_argument("--min-classified", type=float, default=None,
                    help=f"refuse to store a sample with fewer classified runs than this fraction (default {MIN_CLASSIFIED:g})")
     p.add_argument("--keep-failed", action="store_true", help="store the sample even below --min-classified")
@@ -86,4 +91,9 @@ def run(args) -> int:
           f"{sample.n_fragmented} fragmented, {sample.n_unstable} not MS, {sample.n_unknown} MS but not in the "
           f"catalogue{f', {sample.n_not_placed} not placed (cell too crowded)' if sample.n_not_placed else ''}; "
           f"seed {sample.seed}; {elapsed:.1f} s")
+    if "swap_acceptance" in sample.parameters:
+        p = sample.parameters
+        print(f"replica exchange: ladder {', '.join(f'{t:g}' for t in p['ladder'])}; swap acceptance "
+              f"{', '.join(f'{a:.2f}' for a in p['swap_acceptance'])}; {p['round_trips']} round trips "
+              "(a walker from the lowest temperature to the highest and back)")
     return 0

@@ -205,3 +205,62 @@ def equilibrium_snapshots(seed, x0, species, sigma, eps, r_cut, m, n, diameters,
         langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, T, 0.0, interval, dt, gamma)
         out[k] = x
     return out
+
+
+@njit(cache=True)
+def replica_exchange_snapshots(seed, x0, species, sigma, eps, r_cut, m, n, diameters, side, temps, burn_in,
+                               interval, count, dt, gamma):
+    """Replica exchange (parallel tempering) in the closed cell: one BAOAB walker per temperature
+    of the ladder `temps` (R,), ascending, all from x0 (2N,); every `interval` steps neighbours
+    (even pairs, then odd pairs, in turn) swap configurations with probability
+    min(1, exp[(1/T_r - 1/T_r+1)(U_r - U_r+1)]), velocities rescaled to the new temperature.
+    Snapshots of the lowest temperature, `count` of them `interval` steps apart after
+    `burn_in` steps.  Returns (snapshots (count, 2N), accepted (R-1,), attempted (R-1,),
+    round trips: walkers that went from the lowest temperature to the highest and back)."""
+    seed_numba(seed)
+    R, D = temps.shape[0], x0.shape[0]
+    X = np.empty((R, D))
+    V = np.empty((R, D))
+    for r in range(R):
+        X[r] = x0
+        V[r] = np.sqrt(temps[r]) * np.random.standard_normal(D)
+    walker = np.arange(R)
+    # 0: not yet at the top since it was last at the bottom, 1: reached the top, then counts on return
+    reached_top = np.zeros(R, dtype=np.int64)
+    seen_bottom = np.zeros(R, dtype=np.int64)
+    trips = 0
+    accepted = np.zeros(R - 1)
+    attempted = np.zeros(R - 1)
+    g = np.empty(D)
+    out = np.empty((count, D))
+    burn_rounds = burn_in // interval
+    for k in range(burn_rounds + count):
+        for r in range(R):
+            langevin(X[r], V[r], species, sigma, eps, r_cut, m, n, diameters, side, temps[r], 0.0, interval, dt, gamma)
+        for r in range(k % 2, R - 1, 2):
+            ui = _forces(X[r], species, sigma, eps, r_cut, m, n, diameters, side, g)
+            uj = _forces(X[r + 1], species, sigma, eps, r_cut, m, n, diameters, side, g)
+            delta = (1.0 / temps[r] - 1.0 / temps[r + 1]) * (ui - uj)
+            attempted[r] += 1.0
+            if delta >= 0.0 or np.random.random() < np.exp(delta):
+                accepted[r] += 1.0
+                for d in range(D):
+                    xa = X[r, d]
+                    X[r, d] = X[r + 1, d]
+                    X[r + 1, d] = xa
+                    va = V[r, d]
+                    V[r, d] = V[r + 1, d] * np.sqrt(temps[r] / temps[r + 1])
+                    V[r + 1, d] = va * np.sqrt(temps[r + 1] / temps[r])
+                w = walker[r]
+                walker[r] = walker[r + 1]
+                walker[r + 1] = w
+        bottom, top = walker[0], walker[R - 1]
+        if reached_top[bottom] == 1 and seen_bottom[bottom] == 1:
+            trips += 1
+        seen_bottom[bottom] = 1
+        reached_top[bottom] = 0
+        if seen_bottom[top] == 1:
+            reached_top[top] = 1
+        if k >= burn_rounds:
+            out[k - burn_rounds] = X[0]
+    return out, accepted, attempted, trips

@@ -211,13 +211,28 @@ class EquilibriumChain:
     settings: EquilibriumSettings
 
 
+def ladder(settings: EquilibriumSettings) -> np.ndarray:
+    """The replica temperatures, geometric from settings.temperature to settings.t_max, shape (R,)."""
+    return np.geomspace(settings.temperature, settings.t_max, settings.replicas)
+
+
 def equilibrium_chain(task: EquilibriumChain) -> Tally:
-    from landscape.sampling.dynamics import equilibrium_snapshots
+    """Worker: one chain (or, with replicas > 1, one replica-exchange ladder) and its quenches.
+    The tally carries `exchange` = (accepted (R-1,), attempted (R-1,), round trips)."""
+    from landscape.sampling.dynamics import equilibrium_snapshots, replica_exchange_snapshots
     s, classifier = task.settings, task.classifier
     potential = classifier.potential
-    snaps = equilibrium_snapshots(task.seed, task.start, task.species, *potential.tables(), potential.diameters,
-                                  task.side, s.temperature, s.burn_in, s.interval, task.count, s.dt, s.gamma)
+    exchange = None
+    if s.replicas > 1:
+        snaps, accepted, attempted, trips = replica_exchange_snapshots(
+            task.seed, task.start, task.species, *potential.tables(), potential.diameters, task.side, ladder(s),
+            s.burn_in, s.interval, task.count, s.dt, s.gamma)
+        exchange = (accepted, attempted, int(trips))
+    else:
+        snaps = equilibrium_snapshots(task.seed, task.start, task.species, *potential.tables(), potential.diameters,
+                                      task.side, s.temperature, s.burn_in, s.interval, task.count, s.dt, s.gamma)
     tally = Tally(classifier.n_clusters)
+    tally.exchange = exchange
     xs, us, gs = classifier.quench(snaps, task.species)
     tally.add_quenched(classifier, xs, us, gs, task.species)
     return tally
@@ -239,9 +254,18 @@ def sample_equilibrium(entry: CompositionEntry, potential: Potential, settings: 
     tasks = [EquilibriumChain(classifier, entry.clusters[0].species, int(seeds[c]), start, side, per[c], eq)
              for c in range(eq.chains) if per[c] > 0]
     total = Tally(len(entry.clusters))
+    accepted = attempted = 0.0
+    trips = 0
     for tally in stream_tasks(equilibrium_chain, tasks, workers):
         total.merge(tally)
-    recorded = dict(eq.as_dict(), cell_side=side, thermostat="BAOAB Langevin, constant T",
+        if tally.exchange is not None:
+            accepted, attempted, trips = accepted + tally.exchange[0], attempted + tally.exchange[1], \
+                trips + tally.exchange[2]
+    exchange = {} if eq.replicas == 1 else {
+        "ladder": [round(float(t), 6) for t in ladder(eq)],
+        "swap_acceptance": [round(float(a / max(b, 1.0)), 4) for a, b in zip(accepted, attempted)],
+        "round_trips": trips}
+    recorded = dict(eq.as_dict(), **exchange, cell_side=side, thermostat="BAOAB Langevin, constant T",
                     wall="harmonic, k_wall = 100", start="cluster 1 at the cell's centre",
                     chain_seeds="SeedSequence(seed).generate_state(chains)")
     return total.sample(name, "equilibrium", recorded, seed, runs, entry.n)

@@ -67,6 +67,7 @@ class Tally:
         self.counts = np.zeros(n_clusters, dtype=np.int64)
         self.unstable = self.fragmented = self.unplaced = 0
         self.unknown: list = []
+        self.exchange = None             # replica-exchange statistics of an equilibrium chain
 
     def add(self, outcome):
         if outcome.kind == KNOWN:

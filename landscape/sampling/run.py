@@ -19,7 +19,7 @@ OPTIONS = {"quench": ("packing", "pull"),
            "basin-hopping": ("pull",),
            "cooling": ("t0", "rate", "dt", "gamma", "packing", "boundary"),
            "insertion": ("t0", "rate", "dt", "gamma", "packing", "order"),
-           "equilibrium": ("temperature", "chains", "dt", "gamma", "packing")}
+           "equilibrium": ("temperature", "chains", "dt", "gamma", "packing", "replicas", "t_max")}
 PROTOCOLS = tuple(OPTIONS)
 
 
