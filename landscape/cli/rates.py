@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import json
 
-from landscape.cli._common import format_table
+from landscape.cli._common import add_seed, format_table, seed
 
 
 def add_arguments(p):
@@ -14,6 +14,10 @@ def add_arguments(p):
     p.add_argument("--temperatures", default="0.1", help="k_B T in eps_LL: one value, a comma list or "
                                                          "FIRST:LAST:COUNT (default 0.1)")
     p.add_argument("--format", default="table", choices=["table", "json"], help="output format (default table)")
+    p.add_argument("--kmc", type=int, default=0, metavar="TRAJECTORIES",
+                   help="also the forward first-passage time by kinetic Monte Carlo with this many trajectories "
+                        "(a stochastic check; default 0: none)")
+    add_seed(p)
     p.add_argument("--committors", action="store_true",
                    help="also, at the first temperature, the probability from each other cluster of reaching "
                         "the --to set before the --from set, and the direct transition states between the sets")
@@ -34,12 +38,15 @@ def run(args) -> int:
     from landscape.storage.addresses import one_entry
     from landscape.storage.hdf5 import read_catalog
     from landscape.thermodynamics.harmonic import parse_temperatures
-    from landscape.thermodynamics.rates import (committors, direct_rates, first_passage, first_passage_linear,
-                                                members, network)
+    from landscape.errors import InputError
+    from landscape.thermodynamics.rates import (committors, direct_rates, first_passage, first_passage_kmc,
+                                                first_passage_linear, members, network)
 
     catalog = read_catalog(args.catalog)
     entry = one_entry(catalog, args.composition, args.catalog)
     source, target = _indices(args.source, "--from"), _indices(args.target, "--to")
+    if not 0 <= args.kmc <= 10**7:
+        raise InputError(f"--kmc must be in [0, 1e7] trajectories, got {args.kmc}")
     rows = []
     for T in parse_temperatures(args.temperatures):
         net = network(entry, catalog.potential, float(T))
@@ -54,6 +61,8 @@ def run(args) -> int:
                      "k_nss_forward": forward.rate_nss, "k_nss_backward": backward.rate_nss,
                      "k_mfpt_forward": forward.rate, "p_from": forward.p_source, "p_to": backward.p_source,
                      "mfpt_forward_linear_solve": linear, "detailed_balance": balance})
+        if args.kmc:
+            rows[-1]["mfpt_forward_kmc"], rows[-1]["kmc_stderr"] = first_passage_kmc(net, a, b, args.kmc, seed(args))
     extra = {}
     if args.committors:
         T0 = rows[0]["T"]

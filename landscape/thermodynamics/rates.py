@@ -26,9 +26,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from landscape.errors import InputError
 from landscape.model.records import CompositionEntry
+from landscape.settings import check_seed
 from landscape.thermodynamics.harmonic import rate_matrix, rates_of
 
 
@@ -176,3 +178,46 @@ def direct_rates(entry: CompositionEntry, potential, source_clusters, target_clu
     out = [(minima[r.source].index, minima[r.target].index, r.barrier, r.at(T)) for r in rates
            if minima[r.source].index in src and minima[r.target].index in dst]
     return sorted(out, key=lambda row: row[2])
+
+
+@njit(cache=True)
+def _kmc_kernel(K, starts, target, seed):
+    """Gillespie trajectories on K (M, M) from each start in `starts` until a minimum with
+    target[j] True is reached; returns the first-passage time of each (NaN if one is stuck)."""
+    np.random.seed(seed)
+    M = K.shape[0]
+    out = np.empty(starts.shape[0])
+    for n in range(starts.shape[0]):
+        i, t = starts[n], 0.0
+        while not target[i]:
+            escape = -K[i, i]
+            if escape <= 0.0:
+                t = np.nan
+                break
+            t += -np.log(1.0 - np.random.random()) / escape
+            u, acc = np.random.random() * escape, 0.0
+            j = 0
+            for j in range(M):
+                if j != i:
+                    acc += K[j, i]
+                    if acc >= u:
+                        break
+            i = j
+        out[n] = t
+    return out
+
+
+def first_passage_kmc(net: Network, source: np.ndarray, target: np.ndarray, trajectories: int = 2000,
+                      seed: int = 0) -> tuple[float, float]:
+    """(mean, standard error) of the first-passage time from `source` (started in local
+    equilibrium within it) to `target` by kinetic Monte Carlo on the same rates: a stochastic
+    check of graph transformation where the passage takes few enough hops."""
+    check_seed(seed)
+    logw = net.log_peq[source]
+    w = np.exp(logw - logw.max())
+    rng = np.random.default_rng(seed)
+    starts = rng.choice(np.asarray(source), size=trajectories, p=w / w.sum())
+    mask = np.zeros(net.K.shape[0], dtype=np.bool_)
+    mask[target] = True
+    times = _kmc_kernel(np.ascontiguousarray(net.K), starts.astype(np.int64), mask, seed % 2**32)
+    return float(times.mean()), float(times.std() / np.sqrt(trajectories))

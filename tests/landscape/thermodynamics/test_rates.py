@@ -105,3 +105,14 @@ def test_direct_rates_are_the_single_transition_states(shipped):
     direct = direct_rates(entry, catalog.potential, [a], neighbours, 0.1)
     assert direct and all((a, b) in ts or (b, a) in ts for a, b, _, _ in direct)
     assert [d[2] for d in direct] == sorted(d[2] for d in direct)
+
+
+def test_kinetic_monte_carlo_agrees_with_graph_transformation_within_its_error(shipped):
+    from landscape.thermodynamics.rates import first_passage_kmc
+    catalog, entry = shipped
+    net = network(entry, catalog.potential, 0.3)
+    for a, b in [([1], [24]), ([5], [1, 2])]:
+        s, t = members(net, a), members(net, b)
+        mean, err = first_passage_kmc(net, s, t, 4000, seed=3)
+        assert abs(mean - first_passage(net, s, t).mfpt) < 4 * err
+    assert first_passage_kmc(net, s, t, 500, seed=3) == first_passage_kmc(net, s, t, 500, seed=3)
