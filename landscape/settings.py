@@ -108,6 +108,12 @@ class MinimiserSettings(_Settings):
 _MIN = MinimiserSettings()
 
 
+# the options each sampling protocol takes (landscape.sampling.run refuses every other one)
+SAMPLING_OPTIONS = {"quench": ("packing", "pull"),
+                    "basin-hopping": ("pull",),
+                    "cooling": ("t0", "rate", "dt", "gamma", "packing", "boundary"),
+                    "insertion": ("t0", "rate", "dt", "gamma", "packing", "order"),
+                    "equilibrium": ("temperature", "chains", "dt", "gamma", "packing", "replicas", "t_max")}
 MIN_CLASSIFIED = 0.01    # a sample is refused below this fraction of classified runs
 NMAX_DEFAULT = 7     # a build's largest size when none is asked for
 CHECK_FROM_N = 8     # growth alone misses clusters from N = 7 on; from 8 a build checks each size by default

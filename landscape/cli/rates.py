@@ -47,9 +47,10 @@ def run(args) -> int:
     source, target = _indices(args.source, "--from"), _indices(args.target, "--to")
     if not 0 <= args.kmc <= 10**7:
         raise InputError(f"--kmc must be in [0, 1e7] trajectories, got {args.kmc}")
-    rows = []
+    rows, first = [], None
     for T in parse_temperatures(args.temperatures):
         net = network(entry, catalog.potential, float(T))
+        first = first or net
         a, b = members(net, source), members(net, target)
         forward, backward = first_passage(net, a, b), first_passage(net, b, a)
         try:
@@ -65,8 +66,7 @@ def run(args) -> int:
             rows[-1]["mfpt_forward_kmc"], rows[-1]["kmc_stderr"] = first_passage_kmc(net, a, b, args.kmc, seed(args))
     extra = {}
     if args.committors:
-        T0 = rows[0]["T"]
-        net = network(entry, catalog.potential, T0)
+        net, T0 = first, rows[0]["T"]
         q = committors(net, members(net, source), members(net, target))
         best = {}
         for (index, variant), value in zip(net.keys, q):       # a cluster's own minimum, not its variants

@@ -4,9 +4,9 @@ from __future__ import annotations
 import time
 
 from landscape.cli._common import add_quiet, add_seed, add_workers, format_table, progress_bar, seed, workers
-from landscape.settings import MIN_CLASSIFIED, CoolingSettings, EquilibriumSettings, QuenchSettings
+from landscape.settings import MIN_CLASSIFIED, SAMPLING_OPTIONS, CoolingSettings, EquilibriumSettings, QuenchSettings
 
-PROTOCOLS = ["quench", "basin-hopping", "cooling", "insertion", "equilibrium"]   # landscape.sampling.run.OPTIONS
+PROTOCOLS = list(SAMPLING_OPTIONS)
 
 
 def add_arguments(p):
@@ -61,7 +61,7 @@ def _store(path, catalog, entry, samples, args):
 
 def run(args) -> int:
     from landscape.errors import InputError
-    from landscape.sampling.run import OPTIONS, run_protocol
+    from landscape.sampling.run import run_protocol
     from landscape.storage.addresses import one_entry
     from landscape.storage.hdf5 import read_catalog
 
@@ -70,7 +70,7 @@ def run(args) -> int:
     if args.min_classified is not None and not 0 <= args.min_classified <= 1:
         raise InputError(f"--min-classified must be a fraction in [0, 1], got {args.min_classified}")
     s = seed(args)
-    options = {k: getattr(args, k) for k in sorted({o for opts in OPTIONS.values() for o in opts})}
+    options = {k: getattr(args, k) for k in sorted({o for opts in SAMPLING_OPTIONS.values() for o in opts})}
     start = time.perf_counter()
     with progress_bar(args, args.runs, "run", f"{args.protocol} {entry.name}") as tick:
         samples = run_protocol(entry, catalog.potential, catalog.settings, args.protocol, args.runs, s, args.name,

@@ -11,15 +11,11 @@ from landscape.model.records import CompositionEntry, Sample
 from landscape.potentials.pair import Potential
 from landscape.sampling.protocols import all_orders, sample_all_orders, sample_equilibrium, sample_protocol
 from landscape.sampling.quench import check_sample_name, hopping_for_runs, sample_basin_hopping, sample_quench
-from landscape.settings import CoolingSettings, EquilibriumSettings, GrowthSettings, InsertionSettings, QuenchSettings
+from landscape.settings import (SAMPLING_OPTIONS, CoolingSettings, EquilibriumSettings, GrowthSettings,
+                                InsertionSettings, QuenchSettings)
 
 MAX_RUNS = 10**9
-# the options each protocol takes (every other is refused: it would change nothing)
-OPTIONS = {"quench": ("packing", "pull"),
-           "basin-hopping": ("pull",),
-           "cooling": ("t0", "rate", "dt", "gamma", "packing", "boundary"),
-           "insertion": ("t0", "rate", "dt", "gamma", "packing", "order"),
-           "equilibrium": ("temperature", "chains", "dt", "gamma", "packing", "replicas", "t_max")}
+OPTIONS = SAMPLING_OPTIONS
 PROTOCOLS = tuple(OPTIONS)
 
 

@@ -73,10 +73,13 @@ def _branching(K: np.ndarray):
     return P, tau
 
 
-def eliminate(P: np.ndarray, tau: np.ndarray, remove) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def eliminate(P: np.ndarray, tau: np.ndarray, remove, columns: list | None = None
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Graph transformation: remove the minima `remove` one by one.  Returns (P, tau, kept),
     the branching probabilities and waiting times of the minima kept (positions `kept` of the
-    input).  P: (M, M) with P[j, i] the probability of i -> j; tau: (M,)."""
+    input).  P: (M, M) with P[j, i] the probability of i -> j; tau: (M,).  columns, if given,
+    receives (x, where x goes next among the minima left when it was removed) per removal,
+    for a back-substitution (committors)."""
     P, tau = P.copy(), tau.copy()
     alive = np.ones(len(tau), dtype=bool)
     for x in remove:
@@ -85,6 +88,8 @@ def eliminate(P: np.ndarray, tau: np.ndarray, remove) -> tuple[np.ndarray, np.nd
         leave = out.sum()                           # 1 - P[x, x], without the cancellation
         if leave == 0:
             raise InputError("a minimum to be folded away has no exit to the rest of the network")
+        if columns is not None:
+            columns.append((x, out / leave))
         into = P[x, :] * alive                      # i -> x, for every i kept
         P += np.outer(out, into) / leave
         tau += into * tau[x] / leave
@@ -149,23 +154,20 @@ def first_passage_linear(net: Network, source: np.ndarray, target: np.ndarray) -
 
 def committors(net: Network, source: np.ndarray, target: np.ndarray) -> np.ndarray:
     """q_i, shape (M,): the probability that the network, started in minimum i, reaches the
-    target set before the source set (0 on the source, 1 on the target).  For each other minimum
-    every other one is folded away (graph transformation), which keeps q accurate at low T,
-    where a linear solve for it loses its digits like the first-passage times."""
+    target set before the source set (0 on the source, 1 on the target).  The other minima are
+    folded away one by one (graph transformation), each recording where it goes next among
+    those left; q then follows by back-substitution in reverse order.  That keeps q accurate
+    at low T, where a linear solve for it loses its digits like the first-passage times."""
     if set(source) & set(target):
         raise InputError("the source and target sets share a cluster")
-    P0, tau0 = _branching(net.K)
-    q = np.zeros(len(tau0))
+    P, tau = _branching(net.K)
+    q = np.zeros(len(tau))
     q[target] = 1.0
     ends = set(int(k) for k in source) | set(int(k) for k in target)
-    intermediate = [k for k in range(len(tau0)) if k not in ends]
-    for i in intermediate:
-        P, _, kept = eliminate(P0, tau0, [k for k in intermediate if k != i])
-        at = int(np.flatnonzero(kept == i)[0])
-        column = P[:, at]
-        to_target = column[np.isin(kept, target)].sum()
-        to_source = column[np.isin(kept, source)].sum()
-        q[i] = to_target / (to_target + to_source) if to_target + to_source > 0 else np.nan
+    columns: list = []
+    eliminate(P, tau, [k for k in range(len(tau)) if k not in ends], columns)
+    for x, column in reversed(columns):
+        q[x] = column @ q
     return q
 
 

@@ -31,6 +31,8 @@ from landscape.identity.labels import canonical_form
 from landscape.model.records import FRAGMENTED, MINIMUM, MISSING, UNSTABLE, End, TransitionState
 from landscape.optimisation.classify import KNOWN, NEW, Classifier
 from landscape.optimisation.minimize import minimize
+from landscape.potentials.energy import energy, gradient
+from landscape.potentials.hessian import hessian
 from landscape.settings import ConnectSettings, child_rng
 from landscape.transitions.saddle import CONVERGED, follow_mode, projected_modes, search_batch
 
@@ -39,7 +41,6 @@ from landscape.transitions.saddle import CONVERGED, follow_mode, projected_modes
 def hessian_index(x: np.ndarray, species: np.ndarray, potential, zero_tol: float):
     """(negative, zero, positive) eigenvalue counts of the full Hessian at x (2N,), judged
     relative to lambda_max, and the eigenvalues (ascending)."""
-    from landscape.potentials.hessian import hessian
     w = np.linalg.eigvalsh(hessian(x, species, *potential.tables()))
     scale = max(abs(w[0]), abs(w[-1]))
     zero = np.abs(w) <= zero_tol * scale
@@ -88,8 +89,6 @@ def polish_stationary(x: np.ndarray, species: np.ndarray, potential, gradient_to
     left out), stopping below gradient_tol / 10.  A stationary point found in one frame keeps
     max|grad| < gradient_tol only to round-off once rotated and relabelled into the canonical
     frame; this polishes it there, where it is stored.  x: (2N,)."""
-    from landscape.potentials.energy import energy, gradient
-    from landscape.potentials.hessian import hessian
     tables = potential.tables()
     x = x.copy()
     for _ in range(steps):
