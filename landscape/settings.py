@@ -113,7 +113,7 @@ SAMPLING_OPTIONS = {"quench": ("packing", "pull"),
                     "basin-hopping": ("pull",),
                     "cooling": ("t0", "rate", "dt", "gamma", "packing", "boundary"),
                     "insertion": ("t0", "rate", "dt", "gamma", "packing", "order"),
-                    "equilibrium": ("temperature", "chains", "dt", "gamma", "packing", "replicas", "t_max")}
+                    "equilibrium": ("temperature", "chains", "dt", "gamma", "container_margin", "replicas", "t_max")}
 MIN_CLASSIFIED = 0.01    # a sample is refused below this fraction of classified runs
 NMAX_DEFAULT = 7     # a build's largest size when none is asked for
 CHECK_FROM_N = 8     # growth alone misses clusters from N = 7 on; from 8 a build checks each size by default
@@ -369,17 +369,21 @@ class ConnectSettings(_Settings):
 
 @dataclass(frozen=True)
 class EquilibriumSettings(_Settings):
-    """The equilibrium check: constant-temperature BAOAB Langevin chains in the closed cell (harmonic
-    walls, so the cluster cannot evaporate), each started from the global minimum at the cell's
-    centre, burnt in, then quenched every `interval` steps to classify the basin visited."""
+    """The equilibrium check: constant-temperature BAOAB Langevin chains (or replica-exchange ladders)
+    in a container about the centre of mass (harmonic walls at the widest catalogued minimum's
+    radius plus `container_margin`, so an evaporated bubble comes back while a bound cluster moves freely),
+    each started from the global minimum, burnt in, then quenched every `interval` steps to
+    classify the basin visited."""
 
     temperature: float = 0.1         # k_B T, eps_LL
     chains: int = 4                  # independent trajectories
     interval: int = 200              # MD steps between quenches
     burn_in: int = 2000              # MD steps before the first quench
+    batches: int = 10                # batches per chain for the error of the batch means
+    max_burn_rounds: int = 10**6     # replica exchange: burn-in ends once every walker has been at the top
     dt: float = 0.005
     gamma: float = 1.0
-    packing: float = 0.3             # area fraction of the closed cell
+    container_margin: float = 1.0    # container radius beyond the widest catalogued minimum, sigma_LL
     replicas: int = 1                # > 1: replica exchange over a geometric ladder temperature .. t_max
     t_max: float = 0.5               # the ladder's top, k_B T in eps_LL
 
@@ -393,6 +397,8 @@ class EquilibriumSettings(_Settings):
         _number("equilibrium", "chains", self.chains, 1, 4096, integer=True)
         _number("equilibrium", "interval", self.interval, 1, 10**6, integer=True)
         _number("equilibrium", "burn_in", self.burn_in, 0, 10**8, integer=True)
+        _number("equilibrium", "batches", self.batches, 1, 1000, integer=True)
+        _number("equilibrium", "max_burn_rounds", self.max_burn_rounds, 1, 10**8, integer=True)
         _number("equilibrium", "dt", self.dt, 0.0, 0.05, low_open=True)
         _number("equilibrium", "gamma", self.gamma, 0.0, 100.0)
-        _number("equilibrium", "packing", self.packing, *PACKING_RANGE, low_open=True)
+        _number("equilibrium", "container_margin", self.container_margin, 0.0, 100.0, low_open=True)

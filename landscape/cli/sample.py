@@ -20,7 +20,7 @@ def add_arguments(p):
     add_seed(p)
     p.add_argument("--name", default=None, help="sample name (default <protocol>-seed<S>-runs<M>)")
     p.add_argument("--packing", type=float, default=None,
-                   help=f"area fraction of the random box / cell (default {q.packing})")
+                   help=f"quench/cooling/insertion: area fraction of the random box / cell (default {q.packing})")
     p.add_argument("--rate", type=float, default=None,
                    help=f"cooling/insertion: cooling rate R, 1e-4..1 (default {c.rate})")
     p.add_argument("--t0", type=float, default=None,
@@ -40,6 +40,9 @@ def add_arguments(p):
                         f"to --t-max, in each chain (default {e.replicas}: none)")
     p.add_argument("--t-max", dest="t_max", type=float, default=None,
                    help=f"equilibrium: the top of the replica ladder, eps_LL (default {e.t_max:g})")
+    p.add_argument("--container-margin", type=float, default=None,
+                   help=f"equilibrium: radius of the container about the centre of mass beyond the widest "
+                        f"catalogued cluster, sigma_LL (default {e.container_margin:g})")
     p.add_argument("--min-classified", type=float, default=None,
                    help=f"refuse to store a sample with fewer classified runs than this fraction (default {MIN_CLASSIFIED:g})")
     p.add_argument("--keep-failed", action="store_true", help="store the sample even below --min-classified")
@@ -95,5 +98,12 @@ def run(args) -> int:
         p = sample.parameters
         print(f"replica exchange: ladder {', '.join(f'{t:g}' for t in p['ladder'])}; swap acceptance "
               f"{', '.join(f'{a:.2f}' for a in p['swap_acceptance'])}; {p['round_trips']} round trips "
-              "(a walker from the lowest temperature to the highest and back)")
+              "(a walker from the lowest temperature to the highest and back) while sampling, after a burn-in of "
+              f"{', '.join(str(b) for b in p['burn_in_rounds'])} rounds (until every walker had been at the top)")
+        print("C(T) / k_B from the replicas' energy fluctuations: "
+              + ", ".join(f"{c:.2f}" + ("" if e != e else f" +/- {e:.2f}")
+                          for c, e in zip(p["heat_capacity"], p["heat_capacity_stderr"])))
+        if -1 in p["burn_in_rounds"]:
+            print("warning: in some chains a walker never reached the top of the ladder within the burn-in "
+                  "limit; the sample may remember its start (raise --t-max or --replicas)")
     return 0

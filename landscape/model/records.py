@@ -110,6 +110,15 @@ def minima_from_arrays(d: dict) -> list[Cluster]:
     return out
 
 
+def _mean_error(counts: np.ndarray) -> np.ndarray:
+    """Standard error of the mean of the probabilities of each row of counts (rows, K); 0 with one row."""
+    counts = counts[counts.sum(axis=1) > 0]
+    if len(counts) < 2:
+        return np.zeros(counts.shape[1])
+    p = counts / counts.sum(axis=1, keepdims=True)
+    return p.std(axis=0, ddof=1) / np.sqrt(len(p))
+
+
 @dataclass
 class Sample:
     """Cluster probabilities from one sampling run of one composition.
@@ -121,7 +130,11 @@ class Sample:
     or that never started because the bubbles could not be placed in the cell
     (not_placed) are counted apart: runs = classified + n_unstable + n_fragmented
     + n_unknown + n_not_placed.  probability = counts / classified, with binomial
-    standard error sqrt(p (1 - p) / classified).
+    standard error sqrt(p (1 - p) / classified) for independent runs.  For correlated runs
+    (the quenches along equilibrium chains) parameters["batch_counts"][c][b] (K,) holds the
+    counts of consecutive batch b of chain c, and the error is the larger of the batch means'
+    std_b(p_b) / sqrt(B) and the chains' std_c(p_c) / sqrt(C): batches shorter than the
+    correlation time understate it, a few chains give a noisy but unbiased estimate.
     """
 
     name: str
@@ -148,6 +161,11 @@ class Sample:
 
     @property
     def stderr(self) -> np.ndarray:
+        chains = [np.array(c, dtype=float).reshape(-1, len(self.counts))
+                  for c in self.parameters.get("batch_counts", [])]
+        if chains and sum(len(c) for c in chains) > 1:
+            return np.max([_mean_error(np.concatenate(chains)),
+                           _mean_error(np.array([c.sum(axis=0) for c in chains]))], axis=0)
         p = self.probability
         return np.sqrt(p * (1 - p) / max(self.classified, 1))
 

@@ -13,10 +13,16 @@ period ~0.15) are options recorded with every sample.
 Target temperature: T(t) = max(T0 - R t, 0); a run ends when T reaches 0
 (T0 / R time units), followed by the tight minimisation of minimize.py.
 
-Boundaries: open (nothing), or closed: a square cell [0, side]^2 whose walls
+Boundaries: open (nothing); closed: a square cell [0, side]^2 whose walls
 push a bubble back harmonically, V_wall = (k_wall / 2) (sigma_i/2 - h)^2 for a
-bubble centre at distance h < sigma_i/2 from a wall (k_wall = 100 eps_LL/sigma_LL^2).
-The walls are switched off for the final minimisation.
+bubble centre at distance h < sigma_i/2 from a wall (k_wall = 100 eps_LL/sigma_LL^2);
+or a container: a circle of radius R around the cluster's own centre of mass,
+V = (k_wall / 2) sum_i max(0, |r_i - r_com| - R)^2.  The container depends on
+the internal coordinates only, so a cluster that fits in it moves, turns and
+vibrates exactly as a free one (what harmonic superposition and HTST describe),
+while an evaporated bubble is brought back.  A fixed cell instead confines the
+cluster's translations by an amount that depends on its shape.
+Walls and container are switched off for the final minimisation.
 
 Random numbers: numba's generator, reseeded at the start of every run with
 that run's own seed, so a run's outcome depends on its seed alone.
@@ -55,21 +61,56 @@ def wall_forces(x, species, diameters, side, k_wall, g):
 
 
 @njit(cache=True)
-def _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, g):
-    u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
-    if side > 0.0:
-        u += wall_forces(x, species, diameters, side, K_WALL, g)
+def container_forces(x, radius, k_wall, g):
+    """Add the gradient of the container (a circle of `radius` about the centre of mass, sigma_LL)
+    into g; returns its energy.  d|r_i - r_com|/dr_j = u_i (delta_ij - 1/N), so the forces sum to zero."""
+    N = x.shape[0] // 2
+    cx = 0.0
+    cy = 0.0
+    for i in range(N):
+        cx += x[2 * i]
+        cy += x[2 * i + 1]
+    cx /= N
+    cy /= N
+    u = 0.0
+    sx = 0.0
+    sy = 0.0
+    for i in range(N):
+        dx = x[2 * i] - cx
+        dy = x[2 * i + 1] - cy
+        d = np.sqrt(dx * dx + dy * dy)
+        if d > radius:
+            u += 0.5 * k_wall * (d - radius) ** 2
+            fx = k_wall * (d - radius) * dx / d
+            fy = k_wall * (d - radius) * dy / d
+            g[2 * i] += fx
+            g[2 * i + 1] += fy
+            sx += fx
+            sy += fy
+    for j in range(N):
+        g[2 * j] -= sx / N
+        g[2 * j + 1] -= sy / N
     return u
 
 
 @njit(cache=True)
-def langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, t0, rate, n_steps, dt, gamma):
+def _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, radius, g):
+    u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+    if side > 0.0:
+        u += wall_forces(x, species, diameters, side, K_WALL, g)
+    if radius > 0.0:
+        u += container_forces(x, radius, K_WALL, g)
+    return u
+
+
+@njit(cache=True)
+def langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, radius, t0, rate, n_steps, dt, gamma):
     """BAOAB steps in place on x, v (each (2N,)); target T(t) = max(t0 - rate t, 0).
-    side > 0 switches the closed cell on.  Returns the mean kinetic temperature
-    sum(v^2) / (2N) over the steps (mass 1)."""
+    side > 0 switches the closed cell on, radius > 0 the container about the centre of mass.
+    Returns the mean kinetic temperature sum(v^2) / (2N) over the steps (mass 1)."""
     D = x.shape[0]
     g = np.empty(D)
-    _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, g)
+    _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, radius, g)
     c1 = np.exp(-gamma * dt)
     c2 = np.sqrt(1.0 - c1 * c1)
     kinetic = 0.0
@@ -84,7 +125,7 @@ def langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, t0, rate, 
         for k in range(D):
             v[k] = c1 * v[k] + s * np.random.standard_normal()
             x[k] += 0.5 * dt * v[k]
-        _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, g)
+        _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, radius, g)
         ksum = 0.0
         for k in range(D):
             v[k] -= 0.5 * dt * g[k]
@@ -94,9 +135,9 @@ def langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, t0, rate, 
 
 
 @njit(cache=True)
-def total_energy(x, v, species, sigma, eps, r_cut, m, n, diameters, side):
+def total_energy(x, v, species, sigma, eps, r_cut, m, n, diameters, side, radius):
     g = np.empty(x.shape[0])
-    return _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, g) + 0.5 * np.sum(v * v)
+    return _forces(x, species, sigma, eps, r_cut, m, n, diameters, side, radius, g) + 0.5 * np.sum(v * v)
 
 
 @njit(cache=True)
@@ -143,7 +184,7 @@ def cooling_runs(seeds, species, sigma, eps, r_cut, m, n, diameters, side, close
             continue
         v = np.sqrt(t0) * np.random.standard_normal(2 * N)
         langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side if closed else 0.0,
-                 t0, rate, n_steps, dt, gamma)
+                 0.0, t0, rate, n_steps, dt, gamma)
         out[k] = x
     return out, ok
 
@@ -176,7 +217,7 @@ def insertion_runs(seeds, orders, sigma, eps, r_cut, m, n, diameters, side, t0, 
             v[2 * count + 1] = speed * np.sin(phi)
             a = count + 1
             langevin(x[:2 * a], v[:2 * a], species[:a], sigma, eps, r_cut, m, n, diameters, side,
-                     t0, rate, n_steps, dt, gamma)
+                     0.0, t0, rate, n_steps, dt, gamma)
         if not ok[k]:
             continue
         # reorder to S first (stable), as the catalogue's species arrays are
@@ -191,32 +232,64 @@ def insertion_runs(seeds, orders, sigma, eps, r_cut, m, n, diameters, side, t0, 
 
 
 @njit(cache=True)
-def equilibrium_snapshots(seed, x0, species, sigma, eps, r_cut, m, n, diameters, side, T, burn_in, interval,
+def equilibrium_snapshots(seed, x0, species, sigma, eps, r_cut, m, n, diameters, radius, T, burn_in, interval,
                           count, dt, gamma):
-    """Constant-temperature BAOAB in the closed cell (side > 0) from x0 (2N,): `burn_in` steps,
+    """Constant-temperature BAOAB in the container of `radius` from x0 (2N,): `burn_in` steps,
     then `count` snapshots `interval` steps apart.  Returns snapshots (count, 2N)."""
     seed_numba(seed)
     D = x0.shape[0]
     x = x0.copy()
     v = np.sqrt(T) * np.random.standard_normal(D)
-    langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, T, 0.0, burn_in, dt, gamma)
+    langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, 0.0, radius, T, 0.0, burn_in, dt, gamma)
     out = np.empty((count, D))
     for k in range(count):
-        langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, side, T, 0.0, interval, dt, gamma)
+        langevin(x, v, species, sigma, eps, r_cut, m, n, diameters, 0.0, radius, T, 0.0, interval, dt, gamma)
         out[k] = x
     return out
 
 
 @njit(cache=True)
-def replica_exchange_snapshots(seed, x0, species, sigma, eps, r_cut, m, n, diameters, side, temps, burn_in,
-                               interval, count, dt, gamma):
-    """Replica exchange (parallel tempering) in the closed cell: one BAOAB walker per temperature
+def _exchange_round(k, X, V, walker, accepted, attempted, species, sigma, eps, r_cut, m, n, diameters, radius,
+                    temps, interval, dt, gamma, g):
+    """One round of replica exchange: `interval` BAOAB steps of every replica, then swap attempts
+    between neighbours (even pairs in even rounds, odd pairs in odd rounds)."""
+    R, D = X.shape
+    for r in range(R):
+        langevin(X[r], V[r], species, sigma, eps, r_cut, m, n, diameters, 0.0, radius, temps[r], 0.0, interval,
+                 dt, gamma)
+    for r in range(k % 2, R - 1, 2):
+        ui = _forces(X[r], species, sigma, eps, r_cut, m, n, diameters, 0.0, radius, g)
+        uj = _forces(X[r + 1], species, sigma, eps, r_cut, m, n, diameters, 0.0, radius, g)
+        delta = (1.0 / temps[r] - 1.0 / temps[r + 1]) * (ui - uj)
+        attempted[r] += 1.0
+        if delta >= 0.0 or np.random.random() < np.exp(delta):
+            accepted[r] += 1.0
+            for d in range(D):
+                xa = X[r, d]
+                X[r, d] = X[r + 1, d]
+                X[r + 1, d] = xa
+                va = V[r, d]
+                V[r, d] = V[r + 1, d] * np.sqrt(temps[r] / temps[r + 1])
+                V[r + 1, d] = va * np.sqrt(temps[r + 1] / temps[r])
+            w = walker[r]
+            walker[r] = walker[r + 1]
+            walker[r + 1] = w
+
+
+@njit(cache=True)
+def replica_exchange_snapshots(seed, x0, species, sigma, eps, r_cut, m, n, diameters, radius, temps, burn_in,
+                               interval, count, dt, gamma, max_burn_rounds):
+    """Replica exchange (parallel tempering) in the container of `radius`: one BAOAB walker per temperature
     of the ladder `temps` (R,), ascending, all from x0 (2N,); every `interval` steps neighbours
     (even pairs, then odd pairs, in turn) swap configurations with probability
     min(1, exp[(1/T_r - 1/T_r+1)(U_r - U_r+1)]), velocities rescaled to the new temperature.
-    Snapshots of the lowest temperature, `count` of them `interval` steps apart after
-    `burn_in` steps.  Returns (snapshots (count, 2N), accepted (R-1,), attempted (R-1,),
-    round trips: walkers that went from the lowest temperature to the highest and back)."""
+
+    Burn-in: at least `burn_in` steps and until every walker has been at the top of the ladder
+    (so no configuration remembers the start), at most max_burn_rounds rounds.  Then `count`
+    rounds, each giving a snapshot of the lowest temperature.  Returns (snapshots (count, 2N),
+    accepted (R-1,), attempted (R-1,), round trips while sampling (a walker from the lowest
+    temperature to the highest and back), <U> (R,) and <U^2> (R,) of each temperature over the
+    sampling rounds (eps_LL, eps_LL^2), the burn-in rounds used (-1: max_burn_rounds reached first))."""
     seed_numba(seed)
     R, D = temps.shape[0], x0.shape[0]
     X = np.empty((R, D))
@@ -225,35 +298,33 @@ def replica_exchange_snapshots(seed, x0, species, sigma, eps, r_cut, m, n, diame
         X[r] = x0
         V[r] = np.sqrt(temps[r]) * np.random.standard_normal(D)
     walker = np.arange(R)
-    # 0: not yet at the top since it was last at the bottom, 1: reached the top, then counts on return
-    reached_top = np.zeros(R, dtype=np.int64)
-    seen_bottom = np.zeros(R, dtype=np.int64)
-    trips = 0
     accepted = np.zeros(R - 1)
     attempted = np.zeros(R - 1)
     g = np.empty(D)
+    topped = np.zeros(R, dtype=np.int64)
+    topped[walker[R - 1]] = 1
+    burn_rounds = -1
+    k = 0
+    while k < max_burn_rounds:
+        _exchange_round(k, X, V, walker, accepted, attempted, species, sigma, eps, r_cut, m, n, diameters, radius,
+                        temps, interval, dt, gamma, g)
+        k += 1
+        topped[walker[R - 1]] = 1
+        if k * interval >= burn_in and topped.sum() == R:
+            burn_rounds = k
+            break
+    accepted[:] = 0.0
+    attempted[:] = 0.0
+    # 1: reached the top since it was last at the bottom; a trip counts when such a walker is back at the bottom
+    reached_top = np.zeros(R, dtype=np.int64)
+    seen_bottom = np.zeros(R, dtype=np.int64)
+    trips = 0
     out = np.empty((count, D))
-    burn_rounds = burn_in // interval
-    for k in range(burn_rounds + count):
-        for r in range(R):
-            langevin(X[r], V[r], species, sigma, eps, r_cut, m, n, diameters, side, temps[r], 0.0, interval, dt, gamma)
-        for r in range(k % 2, R - 1, 2):
-            ui = _forces(X[r], species, sigma, eps, r_cut, m, n, diameters, side, g)
-            uj = _forces(X[r + 1], species, sigma, eps, r_cut, m, n, diameters, side, g)
-            delta = (1.0 / temps[r] - 1.0 / temps[r + 1]) * (ui - uj)
-            attempted[r] += 1.0
-            if delta >= 0.0 or np.random.random() < np.exp(delta):
-                accepted[r] += 1.0
-                for d in range(D):
-                    xa = X[r, d]
-                    X[r, d] = X[r + 1, d]
-                    X[r + 1, d] = xa
-                    va = V[r, d]
-                    V[r, d] = V[r + 1, d] * np.sqrt(temps[r] / temps[r + 1])
-                    V[r + 1, d] = va * np.sqrt(temps[r + 1] / temps[r])
-                w = walker[r]
-                walker[r] = walker[r + 1]
-                walker[r + 1] = w
+    u_sum = np.zeros(R)
+    u2_sum = np.zeros(R)
+    for j in range(count):
+        _exchange_round(k + j, X, V, walker, accepted, attempted, species, sigma, eps, r_cut, m, n, diameters,
+                        radius, temps, interval, dt, gamma, g)
         bottom, top = walker[0], walker[R - 1]
         if reached_top[bottom] == 1 and seen_bottom[bottom] == 1:
             trips += 1
@@ -261,6 +332,9 @@ def replica_exchange_snapshots(seed, x0, species, sigma, eps, r_cut, m, n, diame
         reached_top[bottom] = 0
         if seen_bottom[top] == 1:
             reached_top[top] = 1
-        if k >= burn_rounds:
-            out[k - burn_rounds] = X[0]
-    return out, accepted, attempted, trips
+        out[j] = X[0]
+        for r in range(R):
+            u = _forces(X[r], species, sigma, eps, r_cut, m, n, diameters, 0.0, radius, g)
+            u_sum[r] += u
+            u2_sum[r] += u * u
+    return out, accepted, attempted, trips, u_sum / max(count, 1), u2_sum / max(count, 1), burn_rounds

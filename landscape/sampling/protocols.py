@@ -10,6 +10,9 @@ protocol 2 ('insertion'): one bubble at a time, in a given S/L order, at a
     k_B T0, each insertion followed by cooling from T0 to 0 at rate R.
     `order` is a string such as LLLSSS, 'random' (each run draws an order),
     or, from the CLI, 'all' (one sample per distinct order).
+equilibrium: constant-temperature Langevin chains (or replica-exchange ladders)
+    in a container about the cluster's centre of mass, quenched at intervals:
+    the basins' occupation at T, to set beside harmonic superposition.
 Dynamics: landscape.sampling.dynamics (BAOAB Langevin).  Every run has its own seed,
 drawn from SeedSequence(seed), so results do not depend on the number of
 workers; runs are processed in blocks of BLOCK.
@@ -21,7 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from landscape.optimisation.classify import Classifier
+from landscape.optimisation.classify import KNOWN, Classifier
 from landscape.model.records import CompositionEntry, Sample
 from landscape.model.composition import species_array
 from landscape.sampling.dynamics import cooling_runs, insertion_runs
@@ -200,13 +203,13 @@ def rerun_sample(sample: Sample, entry: CompositionEntry, potential: Potential, 
 
 @dataclass(frozen=True)
 class EquilibriumChain:
-    """One constant-temperature trajectory and the quenches along it."""
+    """One constant-temperature trajectory (or replica ladder) and the quenches along it."""
 
     classifier: Classifier
     species: np.ndarray        # (N,)
     seed: int
-    start: np.ndarray          # (2N,) the global minimum at the cell's centre
-    side: float
+    start: np.ndarray          # (2N,) the global minimum, centred on the origin
+    radius: float              # the container about the centre of mass, sigma_LL
     count: int                 # quenches along this chain
     settings: EquilibriumSettings
 
@@ -216,56 +219,92 @@ def ladder(settings: EquilibriumSettings) -> np.ndarray:
     return np.geomspace(settings.temperature, settings.t_max, settings.replicas)
 
 
+def container_radius(entry: CompositionEntry, margin: float) -> float:
+    """Radius of the equilibrium container (sigma_LL): the farthest bubble centre from the centroid
+    over every catalogued minimum of the composition (variants included), plus `margin`.  A bound
+    cluster near any catalogued minimum then never touches it."""
+    return margin + max(float(np.max(np.linalg.norm(c.positions - c.positions.mean(axis=0), axis=1)))
+                        for c in entry.all_minima())
+
+
 def equilibrium_chain(task: EquilibriumChain) -> Tally:
     """Worker: one chain (or, with replicas > 1, one replica-exchange ladder) and its quenches.
-    The tally carries `exchange` = (accepted (R-1,), attempted (R-1,), round trips)."""
+    The tally carries `exchange` = (accepted (R-1,), attempted (R-1,), round trips, burn-in rounds,
+    <U> (R,), <U^2> (R,))."""
     from landscape.sampling.dynamics import equilibrium_snapshots, replica_exchange_snapshots
     s, classifier = task.settings, task.classifier
     potential = classifier.potential
     exchange = None
     if s.replicas > 1:
-        snaps, accepted, attempted, trips = replica_exchange_snapshots(
-            task.seed, task.start, task.species, *potential.tables(), potential.diameters, task.side, ladder(s),
-            s.burn_in, s.interval, task.count, s.dt, s.gamma)
-        exchange = (accepted, attempted, int(trips))
+        snaps, accepted, attempted, trips, u1, u2, burnt = replica_exchange_snapshots(
+            task.seed, task.start, task.species, *potential.tables(), potential.diameters, task.radius, ladder(s),
+            s.burn_in, s.interval, task.count, s.dt, s.gamma, s.max_burn_rounds)
+        exchange = (accepted, attempted, int(trips), int(burnt), u1, u2)
     else:
         snaps = equilibrium_snapshots(task.seed, task.start, task.species, *potential.tables(), potential.diameters,
-                                      task.side, s.temperature, s.burn_in, s.interval, task.count, s.dt, s.gamma)
+                                      task.radius, s.temperature, s.burn_in, s.interval, task.count, s.dt, s.gamma)
     tally = Tally(classifier.n_clusters)
     tally.exchange = exchange
     xs, us, gs = classifier.quench(snaps, task.species)
-    tally.add_quenched(classifier, xs, us, gs, task.species)
+    # consecutive quenches are correlated: counts by batch give the error of the batch means
+    batches = min(s.batches, task.count)
+    tally.batches = np.zeros((batches, classifier.n_clusters), dtype=np.int64)
+    for k, outcome in enumerate(classifier.classify_block(xs, us, gs, task.species)):
+        tally.add(outcome)
+        if outcome.kind == KNOWN:
+            tally.batches[k * batches // task.count, outcome.index - 1] += 1
     return tally
+
+
+def heat_capacity_of_chains(temps: np.ndarray, u1: np.ndarray, u2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Configurational heat capacity C(T) / k_B = (<U^2> - <U>^2) / T^2 of each chain, u1 and u2 of shape
+    (chains, R) at the ladder temps (R,): the mean over chains and its standard error (nan for one chain),
+    each (R,).  Comparable with the harmonic (2N - 3)/2 + Var(U)/T^2: the potential energy of the
+    free rotations and translations is flat."""
+    c = (u2 - u1**2) / temps**2
+    err = c.std(axis=0, ddof=1) / np.sqrt(len(c)) if len(c) > 1 else np.full(len(temps), np.nan)
+    return c.mean(axis=0), err
 
 
 def sample_equilibrium(entry: CompositionEntry, potential: Potential, settings: GrowthSettings,
                        eq: EquilibriumSettings, runs: int, seed: int, name: str, workers: int = 1) -> Sample:
     """`runs` quenches in all, spread over eq.chains constant-temperature chains (chain c uses
-    SeedSequence(seed).generate_state(chains)[c]); occupation frequencies of the basins visited."""
+    SeedSequence(seed).generate_state(chains)[c]); occupation frequencies of the basins visited.
+    With replicas, also the swap statistics and C(T) on the ladder (heat_capacity_of_chains)."""
     check_seed(seed)
     check_time_step(potential, eq.dt)
-    species = species_array(entry.n_s, entry.n_l)
-    side = box_side(species, potential, eq.packing)
-    start = (entry.clusters[0].positions - entry.clusters[0].positions.mean(axis=0) + side / 2).ravel()
+    radius = container_radius(entry, eq.container_margin)
+    start = (entry.clusters[0].positions - entry.clusters[0].positions.mean(axis=0)).ravel()
     classifier = Classifier.for_entry(entry, potential, settings)
     per = [runs // eq.chains + (1 if c < runs % eq.chains else 0) for c in range(eq.chains)]
     seeds = run_seeds(seed, eq.chains)
     # the canonical geometry's species order is the composition's (S first), as species_array
-    tasks = [EquilibriumChain(classifier, entry.clusters[0].species, int(seeds[c]), start, side, per[c], eq)
+    tasks = [EquilibriumChain(classifier, entry.clusters[0].species, int(seeds[c]), start, radius, per[c], eq)
              for c in range(eq.chains) if per[c] > 0]
     total = Tally(len(entry.clusters))
     accepted = attempted = 0.0
     trips = 0
+    energies, batches, burnt = [], [], []
     for tally in stream_tasks(equilibrium_chain, tasks, workers):
         total.merge(tally)
+        batches.append(tally.batches.tolist())
         if tally.exchange is not None:
             accepted, attempted, trips = accepted + tally.exchange[0], attempted + tally.exchange[1], \
                 trips + tally.exchange[2]
-    exchange = {} if eq.replicas == 1 else {
-        "ladder": [round(float(t), 6) for t in ladder(eq)],
-        "swap_acceptance": [round(float(a / max(b, 1.0)), 4) for a, b in zip(accepted, attempted)],
-        "round_trips": trips}
-    recorded = dict(eq.as_dict(), **exchange, cell_side=side, thermostat="BAOAB Langevin, constant T",
-                    wall="harmonic, k_wall = 100", start="cluster 1 at the cell's centre",
+            burnt.append(tally.exchange[3])
+            energies.append(tally.exchange[4:])
+    exchange = {}
+    if eq.replicas > 1:
+        temps = ladder(eq)
+        heat, heat_err = heat_capacity_of_chains(temps, *map(np.array, zip(*energies)))
+        exchange = {"ladder": [round(float(t), 6) for t in temps],
+                    "swap_acceptance": [round(float(a / max(b, 1.0)), 4) for a, b in zip(accepted, attempted)],
+                    "round_trips": trips,
+                    "burn_in_rounds": burnt,
+                    "heat_capacity": [float(c) for c in heat],
+                    "heat_capacity_stderr": [float(e) for e in heat_err]}
+    recorded = dict(eq.as_dict(), **exchange, batch_counts=batches, container_radius=radius, thermostat="BAOAB Langevin, constant T",
+                    container="harmonic, k_wall = 100, about the centre of mass",
+                    start="cluster 1 at rest at the origin",
                     chain_seeds="SeedSequence(seed).generate_state(chains)")
     return total.sample(name, "equilibrium", recorded, seed, runs, entry.n)

@@ -68,6 +68,7 @@ class Tally:
         self.unstable = self.fragmented = self.unplaced = 0
         self.unknown: list = []
         self.exchange = None             # replica-exchange statistics of an equilibrium chain
+        self.batches = None              # (B, n_clusters) counts by batch along an equilibrium chain
 
     def add(self, outcome):
         if outcome.kind == KNOWN:

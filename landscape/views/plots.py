@@ -350,7 +350,9 @@ def path_profile(entry: CompositionEntry, steps: list, out: str):
 
 
 def thermo(catalog: Catalog, entry: CompositionEntry, temperatures, out: str):
-    """p_i(T) of every cluster (the ones that lead somewhere in the range labelled) and C(T)."""
+    """p_i(T) of every cluster (the ones that lead somewhere in the range labelled) and C(T), harmonic
+    superposition as lines; the composition's equilibrium samples as points with their errors
+    (occupations at the sample's temperature, C(T) on a replica ladder)."""
     from landscape.thermodynamics.harmonic import heat_capacity, occupation
 
     T = np.asarray(temperatures)
@@ -365,11 +367,24 @@ def thermo(catalog: Catalog, entry: CompositionEntry, temperatures, out: str):
         if lead:
             j = int(np.argmax(p[:, k]))
             top.annotate(str(k + 1), (T[j], p[j, k]), textcoords="offset points", xytext=(2, 3), fontsize=7)
+    sampled = [smp for smp in entry.samples.values() if smp.protocol == "equilibrium"]
+    markers = "osD^v<>p"
+    for j, smp in enumerate(sampled):
+        t, mark = smp.parameters["temperature"], markers[j % len(markers)]
+        seen = smp.probability > 0
+        top.errorbar(np.full(seen.sum(), t), smp.probability[seen], yerr=smp.stderr[seen], linestyle="none",
+                     marker=mark, ms=3, capsize=2, color="0.2", label=smp.name)
+        if "heat_capacity" in smp.parameters:
+            bottom.errorbar(smp.parameters["ladder"], smp.parameters["heat_capacity"],
+                            yerr=np.nan_to_num(smp.parameters["heat_capacity_stderr"]), linestyle="none",
+                            marker=mark, ms=4, capsize=2, label=f"{smp.name} (replica energies)")
     top.set_yscale("log")
     top.set_ylim(1e-4, 1.05)
-    top.set_ylabel("p_i(T) (harmonic)")
-    top.set_title(f"{entry.name}, {_title(catalog)}: harmonic superposition (red: hyperstatic)", fontsize=9)
-    bottom.plot(T, C, color="black")
+    top.set_ylabel("p_i(T)")
+    top.set_title(f"{entry.name}, {_title(catalog)}: harmonic superposition (lines; red: hyperstatic)"
+                  + ("\nequilibrium samples (points, with their errors)" if sampled else ""), fontsize=9)
+    bottom.plot(T, C, color="black", label="harmonic")
+    bottom.legend(fontsize=7)
     bottom.set_xlabel("k_B T (eps_LL)")
     bottom.set_ylabel("C(T) / k_B")
     fig.tight_layout()

@@ -86,5 +86,7 @@ def test_equilibrium_chains_reproducible_and_accounted(catalog_12_6):
     two = sample_equilibrium(entry, catalog_12_6.potential, catalog_12_6.settings, eq, 301, 4, "e", workers=2)
     assert np.array_equal(one.counts, two.counts)
     assert one.classified + one.n_fragmented + one.n_unstable + one.n_unknown + one.n_not_placed == 301
-    assert one.n_fragmented == 0                     # the closed cell keeps the cluster whole
+    # the container lets a bubble wander out to its margin; a quench from beyond the cutoff is a fragment,
+    # counted apart, and rare for a bound cluster at T = 0.2
+    assert one.n_fragmented <= 0.05 * 301
     assert one.parameters["temperature"] == 0.2 and one.protocol == "equilibrium"
