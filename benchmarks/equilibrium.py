@@ -2,6 +2,7 @@
 
     python benchmarks/equilibrium.py [--systems 3S3L,LJ7] [--temperatures 0.05,0.1,0.15,0.2,0.3]
                                      [--runs 4000] [--replicas 8] [--t-max 0.5] [--seeds 0,1] [--workers 2]
+                                     [--per-cluster]
 
 3S3L: the shipped (12,6) JKR catalogue (ratio 1.4, cutoff 2.5).  LJ7: the monodisperse 2D
 Lennard-Jones 7-cluster without cutoff, built here (`clusters build --ratio 1 --cutoff none
@@ -52,6 +53,8 @@ def main():
     ap.add_argument("--t-max", type=float, default=0.5)
     ap.add_argument("--seeds", default="0,1")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--per-cluster", action="store_true",
+                    help="after each row, every cluster: sampled +/- error, harmonic, z (the anharmonic deviation)")
     args = ap.parse_args()
     seeds = [int(s) for s in args.seeds.split(",")]
     temps = [float(t) for t in args.temperatures.split(",")]
@@ -73,10 +76,10 @@ def main():
                 options = {"temperature": T, "replicas": args.replicas, "t_max": args.t_max}
                 runs = [run_protocol(entry, catalog.potential, catalog.settings, "equilibrium", args.runs, s,
                                      f"re{s}", options, args.workers)[f"re{s}"] for s in seeds]
-                row(T, entry, catalog, runs, time.perf_counter() - start)
+                row(T, entry, catalog, runs, time.perf_counter() - start, args.per_cluster)
 
 
-def row(T, entry, catalog, runs, wall):
+def row(T, entry, catalog, runs, wall, per_cluster=False):
     p = np.array([r.probability for r in runs])
     e = np.array([r.stderr for r in runs])
     harm = occupation(entry, [T], catalog.settings.zero_tol)[0]
@@ -102,6 +105,10 @@ def row(T, entry, catalog, runs, wall):
           f"{0.5 * np.abs(p[0] - p[1]).sum():>9.3f} {chi_seeds:>5.2f} {0.5 * np.abs(pooled - harm).sum():>8.3f} "
           f"{chi_harm:>5.2f} {pooled[0]:>8.3f}+/-{pooled_err[0]:.3f} {harm[0]:>6.3f} {worst + 1:>5} "
           f"{z[worst]:>5.1f} {c_re:>12} {c_harm:>7.2f} {wall:>7.1f}")
+    if per_cluster:
+        for k in np.flatnonzero((harm > 0.005) | (pooled > 0)):
+            print(f"      cluster {k + 1:>3}: {pooled[k]:.4f} +/- {pooled_err[k]:.4f}  harmonic {harm[k]:.4f}  "
+                  f"z {z[k]:+.1f}")
 
 
 if __name__ == "__main__":
