@@ -98,6 +98,40 @@ def build_parser(commands=None) -> Parser:
     return parser
 
 
+_announcing = {"registered": False, "active": False, "said": False}
+# the commands whose first run on a machine compiles the kernels (light ones never import numba)
+_COMPILING = {"build", "complete", "connect", "sample", "identify", "gap", "verify", "rates"}
+
+
+def _announce_compiling() -> None:
+    """While a command runs (_announcing["active"]), the first time numba starts compiling one of the
+    package's kernels in this process (the first run on a machine, or after an upgrade: the cache
+    is cold), say so on stderr, once, so that the pause that follows is explained."""
+    if _announcing["registered"]:
+        return
+    try:
+        from numba.core import event
+    except ImportError:
+        return
+    _announcing["registered"] = True
+    pid = os.getpid()
+
+    class FirstCompile(event.Listener):
+        def on_start(self, ev):
+            if _announcing["said"] or not _announcing["active"] or os.getpid() != pid:
+                return
+            module = getattr(getattr(ev.data.get("dispatcher"), "py_func", None), "__module__", "") or ""
+            if module.startswith(("landscape.", "enumerate.")):
+                _announcing["said"] = True
+                print("compiling numba kernels: once per machine (about half a minute), cached for every "
+                      "later run", file=sys.stderr, flush=True)
+
+        def on_end(self, ev):
+            pass
+
+    event.register("numba:compile", FirstCompile())
+
+
 def main(argv: list[str] | None = None, restore_signals: bool = True) -> int:
     """Run one command; returns the exit status.  restore_signals=False leaves this module's
     SIGINT and SIGTERM handlers in place (console_main blocks both before it exits)."""
@@ -119,9 +153,15 @@ def main(argv: list[str] | None = None, restore_signals: bool = True) -> int:
             parser.print_help()
             return 0
         _resolve_catalogs(args)
+        if args.command in _COMPILING and not getattr(args, "quiet", False):
+            _announce_compiling()
         from landscape.storage.provenance import command
-        with command("clusters " + shlex.join(argv)):      # what every write of this command records
-            code = args.run(args)
+        _announcing["active"] = args.command in _COMPILING and not getattr(args, "quiet", False)
+        try:
+            with command("clusters " + shlex.join(argv)):      # what every write of this command records
+                code = args.run(args)
+        finally:
+            _announcing["active"] = False
         if _received:      # a signal some library swallowed: the work is done, but it was asked to stop
             return _answer_signal(_received[-1])
         return code

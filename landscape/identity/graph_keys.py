@@ -37,20 +37,34 @@ def pair_distances(x):
 
 
 @njit(cache=True)
+def _insertion_sort(values, start, stop):
+    """Sort values[start:stop] in place (ascending, NaN last, as np.sort).  A few dozen numbers at
+    most: hand-written, because numba's np.sort and argsort kernels cost seconds of compilation on
+    a first run."""
+    for i in range(start + 1, stop):
+        v = values[i]
+        j = i - 1
+        while j >= start and (values[j] > v or (values[j] != values[j] and v == v)):
+            values[j + 1] = values[j]
+            j -= 1
+        values[j + 1] = v
+
+
+@njit(cache=True)
 def fingerprint_of(r, species):
     """Sorted pair distances per species-pair kind (SS, then SL, then LL), r (N, N) -> (N(N-1)/2,)."""
     N = species.shape[0]
     out = np.empty(N * (N - 1) // 2)
     start = 0
     for kind in range(3):
-        block = []
+        stop = start
         for i in range(N):
             for j in range(i + 1, N):
                 if species[i] + species[j] == kind:
-                    block.append(r[i, j])
-        values = np.sort(np.array(block, dtype=np.float64)) if len(block) else np.empty(0)
-        out[start:start + values.shape[0]] = values
-        start += values.shape[0]
+                    out[stop] = r[i, j]
+                    stop += 1
+        _insertion_sort(out, start, stop)
+        start = stop
     return out
 
 
@@ -93,11 +107,26 @@ def _order_criteria(r, species, r_contact):
 
 @njit(cache=True)
 def _key_order(species, degree, rounded):
-    """The bubbles in key order: stable sorts from the least to the most significant criterion."""
-    order = np.arange(species.shape[0])
-    order = order[np.argsort(rounded[order], kind="mergesort")]
-    order = order[np.argsort(degree[order], kind="mergesort")]
-    order = order[np.argsort(species[order], kind="mergesort")]
+    """The bubbles in key order: by species, then contact number, then rounded distance sum, ties in
+    index order (a stable insertion sort on the three criteria, most significant first)."""
+    N = species.shape[0]
+    order = np.arange(N)
+    for i in range(1, N):
+        a = order[i]
+        j = i - 1
+        while j >= 0:
+            b = order[j]
+            if species[b] != species[a]:
+                later = species[b] > species[a]
+            elif degree[b] != degree[a]:
+                later = degree[b] > degree[a]
+            else:
+                later = rounded[b] > rounded[a]
+            if not later:
+                break
+            order[j + 1] = b
+            j -= 1
+        order[j + 1] = a
     return order
 
 
@@ -181,10 +210,16 @@ def block_keys(xs, species, r_contact):
     for k in range(M):
         r = pair_distances(xs[k])
         c, key, order = graph_key(r, species, r_contact)
+        fp = fingerprint_of(r, species)
         connected[k] = c
-        keys[k] = key
-        orders[k] = order
-        fps[k] = fingerprint_of(r, species)
+        # element loops rather than row copies (keys[k] = key): a row copy compiles numba's
+        # shape-mismatch error path, seconds on a first run
+        for a in range(N * N):
+            keys[k, a] = key[a]
+        for a in range(N):
+            orders[k, a] = order[a]
+        for a in range(fp.shape[0]):
+            fps[k, a] = fp[a]
     return connected, keys, orders, fps
 
 

@@ -327,8 +327,9 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
         if not accepted:
             status = STALLED
             break
-        x[:] = xn
-        g[:] = gn
+        for j in range(D):      # not x[:] = xn: a slice copy compiles numba's shape-error path, seconds cold
+            x[j] = xn[j]
+            g[j] = gn[j]
         u = un
         gmax = gnmax
     if gmax < gtol:

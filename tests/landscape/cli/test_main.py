@@ -61,3 +61,13 @@ def test_one_process_pool_in_the_package():
                 if f.endswith(".py") and "ProcessPoolExecutor(" in open(os.path.join(base, f)).read():
                     hits.append(f)
     assert hits == ["parallel.py"]
+
+
+def test_the_first_run_on_a_machine_says_it_is_compiling(tmp_path):
+    """With an empty kernel cache a computing command says, once, that it compiles; the next run does not."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    argv = [sys.executable, "-m", "landscape.cli", "build", "--nmax", "2", "--workers", "1", "--out", str(tmp_path / "c.h5")]
+    first = subprocess.run(argv, cwd=tmp_path, env=env, capture_output=True, text=True, check=True)
+    again = subprocess.run(argv + ["--fresh"], cwd=tmp_path, env=env, capture_output=True, text=True, check=True)
+    assert first.stderr.count("compiling numba kernels: once per machine") == 1
+    assert "compiling" not in again.stderr

@@ -101,3 +101,22 @@ def test_relabelled_keys_are_one_coloured_graph_and_capped():
     assert len(labels) == 1
     assert len({k.tobytes() for k in keys}) > 1            # not every renumbering is a symmetry
     assert relabelled_keys(lattice, species, r_contact, 575).shape[0] == 1
+
+
+def test_key_order_and_fingerprint_sort_as_numpy_does():
+    """The hand-written sorts (cheap to compile) give numpy's stable argsorts and np.sort exactly."""
+    import numpy as np
+
+    from landscape.identity.graph_keys import _key_order, fingerprint_of, pair_distances
+    rng = np.random.default_rng(5)
+    for _ in range(500):
+        N = int(rng.integers(2, 12))
+        species, degree, rounded = rng.integers(0, 2, N), rng.integers(0, 4, N), rng.integers(0, 5, N)
+        ref = np.arange(N)
+        for criterion in (rounded, degree, species):          # least significant first, each stable
+            ref = ref[np.argsort(criterion[ref], kind="mergesort")]
+        assert np.array_equal(_key_order(species, degree, rounded), ref)
+        r = pair_distances(rng.normal(size=2 * N))
+        i, j = np.triu_indices(N, 1)
+        kinds = species[i] + species[j]
+        assert np.array_equal(fingerprint_of(r, species), np.concatenate([np.sort(r[i, j][kinds == k]) for k in range(3)]))
