@@ -17,6 +17,7 @@ Ctrl-C is handled once, by the parent, which then stops the workers.
 from __future__ import annotations
 
 import collections
+import contextlib
 import ctypes
 import itertools
 import multiprocessing
@@ -41,8 +42,26 @@ def use_scheduler(address: str | None) -> None:
 
 
 def scheduler_address() -> str | None:
-    """The scheduler in use: use_scheduler's, else $DASK_SCHEDULER_ADDRESS, else None (local)."""
+    """The scheduler in use: use_scheduler's, else $DASK_SCHEDULER_ADDRESS, else None (local);
+    always None inside local_only()."""
+    if _local_depth:
+        return None
     return _scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
+
+
+_local_depth = 0
+
+
+@contextlib.contextmanager
+def local_only():
+    """Within the block every Pool runs locally whatever the scheduler settings: a task that is
+    itself one of a scheduler's tasks (a sweep's grid point) must not send work back to it."""
+    global _local_depth
+    _local_depth += 1
+    try:
+        yield
+    finally:
+        _local_depth -= 1
 
 
 def _worker_init(parent_pid: int) -> None:

@@ -4,9 +4,10 @@ Reference: among the hyperstatic 3S3L clusters of (12,6) (same mixing rule),
 the one with a contact between two small bubbles that both lie on the
 convex hull (the periphery); that pair (the most stretched, if several) is
 the one that closes for long-ranged attraction.  In
-another potential the same cluster is the one with the same certificate, or
-else the nearest by Delta R; the pair is carried over by the optimal
-superposition.  Then, as in the paper,
+another potential (or size ratio) its closed form is the cluster with the same
+certificate, its open form the cluster whose contact graph is the same without
+that pair's contact; the pair is carried over by the optimal superposition.
+Then, as in the paper,
     delta = (D - dS) / dS,
 D the distance of that pair, dS (dL) the mean distance of contacting S-S
 (L-L) pairs in that cluster.
@@ -73,28 +74,24 @@ def _mean_contact(c: Cluster, s: int) -> float:
     return float(r[mask].mean()) if mask.any() else np.nan
 
 
-def follow_gap(reference: Cluster, pair: tuple, entry: CompositionEntry, potential: Potential,
-               max_delta_r: float = 0.6) -> list[GapResult]:
-    """The reference cluster in another potential: its closed and open forms, where they exist."""
+def follow_gap(reference: Cluster, pair: tuple, entry: CompositionEntry, potential: Potential) -> list[GapResult]:
+    """The reference cluster in another potential: its closed form (the reference's contact graph, the
+    pair in contact) and its open form (the same graph without the pair's contact), where either is
+    a catalogued cluster; identified by certificate, the pair located by the optimal superposition."""
+    from landscape.identity.labels import certificate
+
+    opened = reference.adjacency.copy()
+    opened[pair[0], pair[1]] = opened[pair[1], pair[0]] = 0
     out = []
-    for form in ("closed", "open"):
-        if form == "closed":
-            candidates = [c for c in entry.clusters if c.certificate == reference.certificate]
-        else:
-            candidates = [c for c in entry.clusters if c.certificate != reference.certificate]
-        fits = []
-        for c in candidates:
-            al = align(reference.positions, reference.species, c.positions, c.species)
-            i, j = al.permutation[pair[0]], al.permutation[pair[1]]
-            if form == "open" and (c.adjacency[i, j] or al.distance > max_delta_r):
-                continue
-            fits.append((al.distance, c.index, c, int(i), int(j)))
-        if not fits:
-            continue
-        d, _, target, i, j = min(fits, key=lambda t: (t[0], t[1]))
-        D = float(np.hypot(*(target.positions[i] - target.positions[j])))
-        out.append(GapResult(potential, target.index, (i, j), D, _mean_contact(target, 0),
-                             _mean_contact(target, 1), d, form))
+    for form, cert in (("closed", reference.certificate), ("open", certificate(opened, reference.species))):
+        for c in entry.clusters:
+            if c.certificate == cert:
+                al = align(reference.positions, reference.species, c.positions, c.species)
+                i, j = int(al.permutation[pair[0]]), int(al.permutation[pair[1]])
+                D = float(np.hypot(*(c.positions[i] - c.positions[j])))
+                out.append(GapResult(potential, c.index, (i, j), D, _mean_contact(c, 0), _mean_contact(c, 1),
+                                     al.distance, form))
+                break
     return out
 
 

@@ -42,6 +42,7 @@ COMMANDS = {
     "kinetics": ("kinetics", "master equation on the transition-state network, cooled from T0 to 0"),
     "explain": ("explain", "measured probabilities beside the equilibrium, basin-volume and kinetic predictions"),
     "rates": ("rates", "first-passage times and rate constants between clusters, by graph transformation"),
+    "sweep": ("sweep", "one catalogue per potential, mixing rule and size ratio, and the table of them (local or Dask)"),
     "verify": ("verify", "recompute every stored number of a catalogue from its positions and report what does not hold"),
 }
 
@@ -100,7 +101,7 @@ def build_parser(commands=None) -> Parser:
 
 _announcing = {"registered": False, "active": False, "said": False}
 # the commands whose first run on a machine compiles the kernels (light ones never import numba)
-_COMPILING = {"build", "complete", "connect", "sample", "identify", "gap", "verify", "rates"}
+_COMPILING = {"build", "complete", "connect", "sample", "identify", "gap", "verify", "rates", "sweep"}
 
 
 def _announce_compiling() -> None:
@@ -109,8 +110,11 @@ def _announce_compiling() -> None:
     is cold), say so on stderr, once, so that the pause that follows is explained."""
     if _announcing["registered"]:
         return
+    import importlib
     try:
-        from numba.core import event
+        # by name: this module holds no kernels, and a numba import statement would make every edit of
+        # it change the kernel cache folder (landscape.kernel_sources)
+        event = importlib.import_module("numba.core.event")
     except ImportError:
         return
     _announcing["registered"] = True
@@ -220,7 +224,7 @@ def _resolve_catalogs(args) -> None:
     write = args.command in WRITERS or getattr(args, "add", False) is True
     for attr in ("catalog", "catalog_a", "catalog_b"):
         value = getattr(args, attr, None)
-        if isinstance(value, str) and value:
+        if isinstance(value, str) and value and not os.path.isdir(value):    # a folder: a sweep's (plot)
             setattr(args, attr, resolve_catalog(value, write=write))
             if write:
                 check_writable(value)   # before the work, not after it

@@ -5,17 +5,18 @@ import os
 import sys
 
 KINDS = ["energy-probability", "counts", "gallery", "potential", "probabilities", "disconnectivity", "thermo",
-         "explain", "saturation"]
+         "explain", "saturation", "sweep-gap", "sweep-counts", "sweep-correlation"]
 
 
 def add_arguments(p):
-    p.add_argument("catalog", help="catalogue file (.h5)")
+    p.add_argument("catalog", help="catalogue file (.h5); for the sweep-* kinds the folder of a `clusters sweep`")
     p.add_argument("--kind", required=True, choices=KINDS,
                    help="gallery (every cluster of a composition), potential (pair potentials), counts (per N), "
                         "energy-probability (a sample against U/N), probabilities (several samples by index), "
                         "disconnectivity (the transition-state network; --sample colours it), thermo (p_i(T), C(T)), "
                         "explain (predictions against --sample), saturation (the completeness check's searches; "
-                        "--composition, or every checked composition of --n)")
+                        "--composition, or every checked composition of --n); of a sweep's folder: sweep-gap, "
+                        "sweep-counts, sweep-correlation (docs/sweeps.md)")
     p.add_argument("--composition", default=None,
                    help="the composition, e.g. 3S3L: needed by gallery, energy-probability, probabilities, "
                         "disconnectivity, thermo and explain; saturation: one composition instead of --n")
@@ -24,10 +25,9 @@ def add_arguments(p):
     p.add_argument("--samples", default=None, help="probabilities: NAME or CATALOG:NAME, comma separated")
     p.add_argument("--with", dest="others", default=None,
                    help="counts: more catalogues (comma separated) drawn beside this one against N")
-    p.add_argument("--n", type=int, default=None, help="saturation: every checked composition of this N "
-                                                       "(default: the largest checked N)")
-    p.add_argument("--out", default=None, help="figure file, .png, .svg or .pdf (default <catalog>_<composition>_<kind>.png in the current "
-                        "folder; the path is printed)")
+    p.add_argument("--n", type=int, default=None, help="saturation: every checked composition of this N (default: the largest checked N)")
+    p.add_argument("--out", default=None, help="figure file, .png, .svg or .pdf (default "
+                   "<catalog>_<composition>_<kind>.png in the current folder; the path is printed)")
 
 
 def _wrote(out: str) -> int:
@@ -42,9 +42,12 @@ def run(args) -> int:
     from landscape.storage.hdf5 import read_catalog
     from landscape.errors import InputError
 
+    check_figure_path(args.out, "--out")
+    if args.kind.startswith("sweep-") or os.path.isdir(args.catalog):   # a sweep's folder
+        plots.sweep_figure(args.catalog, args.kind, out := args.out or f"{os.path.basename(args.catalog)}_{args.kind}.png")
+        return _wrote(out)
     catalog = read_catalog(args.catalog)
     stem = os.path.splitext(os.path.basename(args.catalog))[0]
-    check_figure_path(args.out, "--out")
     if args.kind == "counts":
         out = args.out or f"{stem}_counts.png"
         others = [read_catalog(path) for path in args.others.split(",")] if args.others else []

@@ -412,3 +412,103 @@ def explain(catalog: Catalog, entry: CompositionEntry, sample: Sample, predictio
     fig.suptitle(f"{entry.name}, {_title(catalog)}", fontsize=9)
     fig.tight_layout()
     _save(fig, out, dpi=130)
+
+
+def sweep_figure(folder: str, kind: str, out: str):
+    """One of the sweep-* figures of the sweep in `folder` (its sweep.json)."""
+    from landscape.analysis.sweep import read_table
+    from landscape.errors import InputError
+    if kind not in ("sweep-gap", "sweep-counts", "sweep-correlation"):
+        raise InputError(f"{folder} is a folder: --kind {kind} draws one catalogue (.h5); the sweep-* kinds "
+                         "draw a sweep's folder")
+    grid, rows = read_table(folder)
+    {"sweep-gap": sweep_gap, "sweep-counts": sweep_counts, "sweep-correlation": sweep_correlation}[kind](grid, rows, out)
+
+
+def _sweep_series(rows: list, composition: str | None = None) -> dict:
+    """{(m, n, mixing): rows sorted by ratio} of a sweep table (rows as dicts), one composition or all."""
+    series = {}
+    for r in rows:
+        if composition is None or r["composition"] == composition:
+            series.setdefault((r["m"], r["n"], r["mixing"]), []).append(r)
+    return {k: sorted(v, key=lambda r: r["ratio"]) for k, v in sorted(series.items())}
+
+
+def sweep_gap(grid: dict, rows: list, out: str):
+    """The paper's gap figure: delta = (D - dS)/dS of cluster 5 (3S3L) against dL/dS, one curve per (m, n)
+    and mixing rule, the closed form (pair in contact) filled, the open form (pair apart) hollow;
+    inset-like right panel: delta against the well width Delta(m, n) at every ratio."""
+    fig, (left, right) = _subplots(1, 2, figsize=(10, 4))
+    from matplotlib import rcParams
+    colours = rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, ((m, n, mixing), series) in enumerate(_sweep_series(rows, "3S3L").items()):
+        colour = colours[k % len(colours)]
+        label = f"({m:g},{n:g}) {mixing}"
+        for form, face in (("closed", colour), ("open", "none")):
+            pts = [(r["dL_over_dS"], r[f"gap_{form}"], r["well_width"]) for r in series
+                   if r[f"gap_{form}"] is not None and r["dL_over_dS"] is not None]
+            if not pts:
+                continue
+            x, y, w = map(np.array, zip(*pts))
+            left.plot(x, y, "-o" if form == "closed" else "--s", color=colour, markerfacecolor=face, ms=4,
+                      label=label if form == "closed" or not any(r["gap_closed"] is not None for r in series)
+                      else None)
+            right.plot(w, y, "o" if form == "closed" else "s", color=colour, markerfacecolor=face, ms=4)
+    left.set_xlabel("dL / dS (mean L-L over mean S-S contact distance in the cluster)")
+    right.set_xlabel("well width Delta(m,n)  (sigma_ij)")
+    for ax in (left, right):
+        ax.set_ylabel("delta = (D - dS) / dS")
+    left.legend(fontsize=7)
+    fig.suptitle("peripheral gap of the (12,6) hyperstatic 3S3L cluster across size ratios "
+                 "(filled: pair in contact, hollow: apart)", fontsize=9)
+    fig.tight_layout()
+    _save(fig, out, dpi=130)
+
+
+def sweep_counts(grid: dict, rows: list, out: str):
+    """MS clusters per N (summed over compositions) against the size ratio, one panel per (m, n) and
+    mixing rule, one line per N."""
+    series = {}
+    for r in rows:
+        series.setdefault((r["m"], r["n"], r["mixing"]), {}).setdefault(r["N"], {}).setdefault(r["ratio"], 0)
+        series[(r["m"], r["n"], r["mixing"])][r["N"]][r["ratio"]] += r["total"]
+    keys = sorted(series)
+    cols = min(4, len(keys))
+    rows_n = (len(keys) + cols - 1) // cols
+    fig, axes = _subplots(rows_n, cols, figsize=(3.2 * cols, 2.8 * rows_n), squeeze=False, sharex=True)
+    for ax, key in zip(axes.ravel(), keys):
+        for N, by_ratio in sorted(series[key].items()):
+            ratios = sorted(by_ratio)
+            ax.plot(ratios, [by_ratio[q] for q in ratios], "-o", ms=3, label=f"N = {N}")
+        ax.set_yscale("log")
+        ax.set_title(f"({key[0]:g},{key[1]:g}) {key[2]}", fontsize=9)
+        ax.set_xlabel("sigma_L / sigma_S")
+    for ax in axes.ravel()[len(keys):]:
+        ax.set_visible(False)
+    axes[0][0].set_ylabel("MS clusters (all compositions)")
+    axes[0][0].legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, out, dpi=130)
+
+
+def sweep_correlation(grid: dict, rows: list, out: str):
+    """Spearman's rho of the quench probability with U/N against the size ratio, one line per (m, n) and
+    mixing rule (negative: the lower U/N, the more probable); for 3S3L, or where the sweep lacks it
+    for its largest composition."""
+    from landscape.errors import InputError
+    if not any(r["spearman_rho"] is not None for r in rows):
+        raise InputError("this sweep has no samples: run `clusters sweep` with --sample quench")
+    names = {r["composition"] for r in rows}
+    composition = "3S3L" if "3S3L" in names else max(rows, key=lambda r: (r["N"], r["total"]))["composition"]
+    series = _sweep_series(rows, composition)
+    fig, ax = _subplots(figsize=(5.5, 3.8))
+    for (m, n, mixing), s in series.items():
+        pts = [(r["ratio"], r["spearman_rho"]) for r in s if r["spearman_rho"] is not None]
+        if pts:
+            ax.plot(*zip(*pts), "-o", ms=3, label=f"({m:g},{n:g}) {mixing}")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("sigma_L / sigma_S")
+    ax.set_ylabel(f"Spearman rho (probability, U/N), {composition}")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    _save(fig, out, dpi=130)

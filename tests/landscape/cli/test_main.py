@@ -63,11 +63,22 @@ def test_one_process_pool_in_the_package():
     assert hits == ["parallel.py"]
 
 
-def test_the_first_run_on_a_machine_says_it_is_compiling(tmp_path):
-    """With an empty kernel cache a computing command says, once, that it compiles; the next run does not."""
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
-    argv = [sys.executable, "-m", "landscape.cli", "build", "--nmax", "2", "--workers", "1", "--out", str(tmp_path / "c.h5")]
-    first = subprocess.run(argv, cwd=tmp_path, env=env, capture_output=True, text=True, check=True)
-    again = subprocess.run(argv + ["--fresh"], cwd=tmp_path, env=env, capture_output=True, text=True, check=True)
-    assert first.stderr.count("compiling numba kernels: once per machine") == 1
-    assert "compiling" not in again.stderr
+def test_a_command_says_once_when_it_starts_compiling_kernels(capsys):
+    """numba's compile event of a package kernel, while a computing command runs, gives one line on
+    stderr, once per process; outside a command (or for another library's function) nothing."""
+    from numba.core import event
+
+    import landscape.cli as cli
+    from landscape.optimisation.minimize import minimize
+    cli._announce_compiling()
+    state = dict(cli._announcing)
+    try:
+        cli._announcing.update(active=False, said=False)
+        event.start_event("numba:compile", data={"dispatcher": minimize})
+        assert capsys.readouterr().err == ""
+        cli._announcing["active"] = True
+        for _ in range(2):
+            event.start_event("numba:compile", data={"dispatcher": minimize})
+        assert capsys.readouterr().err.count("compiling numba kernels: once per machine") == 1
+    finally:
+        cli._announcing.update(state)

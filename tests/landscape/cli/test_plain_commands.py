@@ -56,7 +56,9 @@ def test_every_command_with_only_its_required_arguments(capsys, fresh, tmp_path,
                         (["explain", c, "--composition", "3S3L", "--sample", sample], "--t0")]:
         code, _, err = answer(capsys, argv)
         assert code == 2 and needs in err, (argv, err)
-    covered = {argv[0] for argv in works} | {"fit-orders", "explain", "plot"}
+    # sweep's first natural command (`clusters sweep --out DIR`, the default grid) is
+    # tests/landscape/analysis/test_sweep.py's default_sweep
+    covered = {argv[0] for argv in works} | {"fit-orders", "explain", "plot", "sweep"}
     assert covered == set(COMMANDS)
     # every plot kind, given the composition (and a sample) it needs
     for kind in ("gallery", "energy-probability", "probabilities", "disconnectivity", "thermo", "explain"):

@@ -1,0 +1,123 @@
+"""clusters sweep: grid points built through the parallel seam, resumed, equal on Dask and locally,
+and equal to the shipped catalogues at their own ratio."""
+import csv
+import os
+
+import numpy as np
+import pytest
+
+from landscape.analysis.sweep import SweepGrid, parse_ratios, point_path
+from landscape.cli import main
+from landscape.errors import InputError
+from landscape.storage.hdf5 import read_catalog
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+
+
+def _counts(path, nmax):
+    catalog = read_catalog(path)
+    return {key: (len(e.clusters), e.class_counts(), len(e.variants)) for key, e in catalog.entries.items()
+            if sum(key) <= nmax}
+
+
+def test_ratios_and_grid_refuse_bad_input():
+    assert parse_ratios("1.0:2.0:11")[:3] == (1.0, 1.1, 1.2) and len(parse_ratios("1.0:2.0:11")) == 11
+    assert parse_ratios("1.4,1.2,1.4") == (1.4, 1.2)
+    for bad in ("1:2", "a,b", "nan", "1:2:0"):
+        with pytest.raises(InputError, match="--ratios"):
+            parse_ratios(bad)
+    with pytest.raises(InputError, match="ratio"):
+        SweepGrid(ratios=(0.5,))
+    with pytest.raises(InputError, match="--nmax"):
+        SweepGrid(nmax=11)
+    with pytest.raises(InputError, match="split it"):
+        SweepGrid(ratios=parse_ratios("1:2:100000"))
+
+
+def test_a_file_in_the_way_of_the_folder_is_one_line(tmp_path, capsys):
+    (tmp_path / "f").write_text("mine")
+    assert main(["sweep", "--out", str(tmp_path / "f"), "--ratios", "1.4", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "not a folder" in err[0] and (tmp_path / "f").read_text() == "mine"
+
+
+@pytest.fixture(scope="module")
+def default_sweep(tmp_path_factory):
+    """The first natural command: `clusters sweep --out DIR`, the default grid (4 potentials x jkr, cubic
+    x 11 ratios, N <= 6, 88 points), on the test machine's cores."""
+    folder = str(tmp_path_factory.mktemp("sweep") / "sw")
+    assert main(["sweep", "--out", folder]) == 0
+    return folder
+
+
+def test_the_default_sweep_reproduces_the_paper_at_ratio_1_4(default_sweep, capsys):
+    rows = list(csv.DictReader(open(os.path.join(default_sweep, "sweep.csv"))))
+    assert len([f for f in os.listdir(default_sweep) if f.endswith(".h5")]) == 88
+    assert len(rows) == 88 * 25                                   # the 25 compositions of N <= 6
+    gap = {(float(r["m"]), float(r["n"]), r["mixing"], float(r["ratio"])): r for r in rows
+           if r["composition"] == "3S3L"}
+    # the paper at ratio 1.4, JKR: delta ~ 0.05 for the long-ranged (12,6) and (15,8), the pair in
+    # contact; ~ 0.35 for the short-ranged (30,50), the pair apart (its closed form is not MS)
+    for mn in ((12, 6), (15, 8)):
+        assert 0 < float(gap[(*mn, "jkr", 1.4)]["gap_closed"]) < 0.1
+    assert gap[(30, 50, "jkr", 1.4)]["gap_closed"] == ""
+    assert 0.25 < float(gap[(30, 50, "jkr", 1.4)]["gap_open"]) < 0.45
+    for r in gap.values():                                        # dL/dS follows the ratio
+        if r["dL_over_dS"]:
+            assert abs(float(r["dL_over_dS"]) - float(r["ratio"])) < 0.1
+    # the ratio 1.4 points are the shipped catalogues, N <= 6
+    for name in ("lj12-6_jkr", "lj15-8_jkr", "lj20-10_jkr", "lj30-50_jkr", "lj12-6_cubic"):
+        assert _counts(os.path.join(default_sweep, name + ".h5"), 6) == \
+            _counts(os.path.join(ROOT, "catalogs", name + ".h5"), 6), name
+    capsys.readouterr()
+    for kind in ("sweep-gap", "sweep-counts"):
+        png = os.path.join(os.path.dirname(default_sweep), f"{kind}.png")
+        assert main(["plot", default_sweep, "--kind", kind, "--out", png]) == 0
+        assert open(png, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+    for kind, says in (("sweep-correlation", "--sample quench"), ("gallery", "sweep-*")):
+        assert main(["plot", default_sweep, "--kind", kind]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and says in err[0]
+
+
+def test_a_killed_sweep_builds_only_the_missing_points(default_sweep, capsys):
+    table = open(os.path.join(default_sweep, "sweep.csv")).read()
+    grid = SweepGrid()
+    gone = [point_path(default_sweep, p) for p in (grid.points()[3], grid.points()[50])]
+    for path in gone:          # as if killed before these two landed (points land whole or not at all)
+        os.remove(path)
+    capsys.readouterr()
+    assert main(["sweep", "--out", default_sweep, "--quiet"]) == 0
+    assert "86 of 88 grid points already in" in capsys.readouterr().err
+    assert all(os.path.exists(p) for p in gone)
+    assert open(os.path.join(default_sweep, "sweep.csv")).read() == table
+
+
+def test_a_dask_scheduler_with_two_workers_gives_the_local_sweep(tmp_path, capsys):
+    distributed = pytest.importorskip("distributed")
+    from landscape.parallel import use_scheduler
+    argv = ["sweep", "--potentials", "12,6", "--mixing", "jkr,cubic", "--ratios", "1.2,1.6", "--nmax", "5",
+            "--sample", "quench", "--runs", "300", "--quiet"]
+    local, remote = str(tmp_path / "local"), str(tmp_path / "dask")
+    assert main(argv + ["--out", local, "--workers", "2"]) == 0
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster:
+        try:
+            assert main(argv + ["--out", remote, "--scheduler", cluster.scheduler_address]) == 0
+        finally:
+            use_scheduler(None)
+    capsys.readouterr()
+    a, b = (open(os.path.join(f, "sweep.csv")).read() for f in (local, remote))
+    assert a == b and "spearman_rho" in a
+    png = str(tmp_path / "rho.png")
+    assert main(["plot", local, "--kind", "sweep-correlation", "--out", png]) == 0
+    rows = a.splitlines()
+    assert len(rows) == 1 + 4 * 18           # 4 points x the 18 compositions of N <= 5
+    for name in sorted(os.listdir(local)):
+        if name.endswith(".h5"):
+            ea, eb = read_catalog(os.path.join(local, name)), read_catalog(os.path.join(remote, name))
+            for key in ea.entries:
+                assert [c.certificate for c in ea.entries[key].clusters] == \
+                       [c.certificate for c in eb.entries[key].clusters]
+                for s in ea.entries[key].samples:
+                    assert np.array_equal(ea.entries[key].samples[s].counts, eb.entries[key].samples[s].counts)
