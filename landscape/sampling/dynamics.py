@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from landscape.potentials.energy import energy_gradient
+from landscape.potentials.energy import centroid, energy_gradient
 
 K_WALL = 100.0
 
@@ -65,13 +65,7 @@ def container_forces(x, radius, k_wall, g):
     """Add the gradient of the container (a circle of `radius` about the centre of mass, sigma_LL)
     into g; returns its energy.  d|r_i - r_com|/dr_j = u_i (delta_ij - 1/N), so the forces sum to zero."""
     N = x.shape[0] // 2
-    cx = 0.0
-    cy = 0.0
-    for i in range(N):
-        cx += x[2 * i]
-        cy += x[2 * i + 1]
-    cx /= N
-    cy /= N
+    cx, cy = centroid(x)
     u = 0.0
     sx = 0.0
     sy = 0.0
