@@ -204,7 +204,12 @@ class SweepRow:
     gap_open_delta_r: float | None = None
     dL_over_dS: float | None = None          # of the form reported first (closed, else open)
     spearman_rho: float | None = None        # probability against U/N over the sampled clusters
+    matched_at_reference: int = 0            # clusters whose certificate the reference point holds too
     probabilities: list = field(default_factory=list)
+    # per cluster: its index at the reference point (the grid's ratio nearest 1.4, same m, n and
+    # mixing) by certificate, and its Delta R to that cluster; None where the certificate is not there
+    reference_index: list = field(default_factory=list)
+    delta_r_to_reference: list = field(default_factory=list)
 
 
 def sweep_rows(grid: SweepGrid, folder: str) -> list[SweepRow]:
@@ -213,8 +218,11 @@ def sweep_rows(grid: SweepGrid, folder: str) -> list[SweepRow]:
 
     from landscape.storage.hdf5 import read_catalog
 
+    from landscape.identity.distance import align
+
     catalogs = {p: read_catalog(point_path(folder, p)) for p in grid.points()}
     gaps = _followed_gaps(grid, catalogs)
+    nearest = min(grid.ratios, key=lambda r: (abs(r - REFERENCE_RATIO), r))
     rows = []
     for p, catalog in catalogs.items():
         for n in catalog.levels():
@@ -228,6 +236,14 @@ def sweep_rows(grid: SweepGrid, folder: str) -> list[SweepRow]:
                     setattr(row, f"gap_{result.form}_delta_r", float(result.delta_r))
                     if row.dL_over_dS is None:
                         row.dL_over_dS = float(result.dL_over_dS)
+                at_ref = catalogs[Potential(p.m, p.n, p.mixing, float(nearest), p.cutoff)].entries.get((e.n_s, e.n_l))
+                by_cert = {c.certificate: c for c in at_ref.clusters} if at_ref is not None else {}
+                for cl in e.clusters:
+                    match = by_cert.get(cl.certificate)
+                    row.reference_index.append(None if match is None else int(match.index))
+                    row.delta_r_to_reference.append(None if match is None else float(
+                        align(match.positions, match.species, cl.positions, cl.species).distance))
+                row.matched_at_reference = sum(i is not None for i in row.reference_index)
                 sample = e.samples.get(sample_name(grid)) if grid.sample_runs else None
                 if sample is not None:
                     row.probabilities = [float(x) for x in sample.probability]
@@ -260,13 +276,14 @@ def _followed_gaps(grid: SweepGrid, catalogs: dict) -> dict:
 
 
 def write_table(rows: list[SweepRow], grid: SweepGrid, folder: str) -> tuple[str, str]:
-    """DIR/sweep.csv (every column but the probabilities) and DIR/sweep.json (the grid and every row)."""
+    """DIR/sweep.csv (every column but the per-cluster lists) and DIR/sweep.json (the grid and every row)."""
     import csv
 
     from landscape.storage.atomic import atomic_file
 
     csv_path, json_path = os.path.join(folder, "sweep.csv"), os.path.join(folder, "sweep.json")
-    columns = [f for f in SweepRow.__dataclass_fields__ if f != "probabilities"]
+    columns = [f for f in SweepRow.__dataclass_fields__
+               if f not in ("probabilities", "reference_index", "delta_r_to_reference")]
     with atomic_file(csv_path) as tmp:
         with open(tmp, "w", newline="") as f:
             w = csv.writer(f)

@@ -1,6 +1,7 @@
 """clusters sweep: grid points built through the parallel seam, resumed, equal on Dask and locally,
 and equal to the shipped catalogues at their own ratio."""
 import csv
+import json
 import os
 
 import numpy as np
@@ -65,6 +66,14 @@ def test_the_default_sweep_reproduces_the_paper_at_ratio_1_4(default_sweep, caps
     for r in gap.values():                                        # dL/dS follows the ratio
         if r["dL_over_dS"]:
             assert abs(float(r["dL_over_dS"]) - float(r["ratio"])) < 0.1
+    # every cluster against its match at the reference ratio (1.4): itself there, Delta R > 0 elsewhere
+    table = json.load(open(os.path.join(default_sweep, "sweep.json")))["rows"]
+    at = {(r["m"], r["mixing"], r["ratio"], r["composition"]): r for r in table}
+    here = at[(12.0, "jkr", 1.4, "3S3L")]
+    assert here["reference_index"] == list(range(1, here["total"] + 1))
+    assert max(here["delta_r_to_reference"]) < 1e-9                 # itself, to round-off
+    far = at[(12.0, "jkr", 2.0, "3S3L")]
+    assert all(d is None or d > 0 for d in far["delta_r_to_reference"]) and far["matched_at_reference"] > 0
     # the ratio 1.4 points are the shipped catalogues, N <= 6
     for name in ("lj12-6_jkr", "lj15-8_jkr", "lj20-10_jkr", "lj30-50_jkr", "lj12-6_cubic"):
         assert _counts(os.path.join(default_sweep, name + ".h5"), 6) == \
