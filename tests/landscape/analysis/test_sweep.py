@@ -90,14 +90,19 @@ def test_the_default_sweep_reproduces_the_paper_at_ratio_1_4(default_sweep, caps
 
 
 def test_a_killed_sweep_builds_only_the_missing_points(default_sweep, capsys):
+    """On the (12,6) JKR line of the default sweep's folder (11 points, every one there): its table, then
+    two points removed, as if the sweep had been killed before they landed (points land whole or not at
+    all); the rerun builds just those two and writes the same table."""
+    line = ["sweep", "--out", default_sweep, "--potentials", "12,6", "--mixing", "jkr", "--quiet"]
+    assert main(line) == 0
+    assert "11 of 11 grid points already in" in capsys.readouterr().err
     table = open(os.path.join(default_sweep, "sweep.csv")).read()
-    grid = SweepGrid()
-    gone = [point_path(default_sweep, p) for p in (grid.points()[3], grid.points()[50])]
-    for path in gone:          # as if killed before these two landed (points land whole or not at all)
+    points = SweepGrid(potentials=((12, 6),), mixings=("jkr",)).points()
+    gone = [point_path(default_sweep, p) for p in (points[2], points[7])]
+    for path in gone:
         os.remove(path)
-    capsys.readouterr()
-    assert main(["sweep", "--out", default_sweep, "--quiet"]) == 0
-    assert "86 of 88 grid points already in" in capsys.readouterr().err
+    assert main(line) == 0
+    assert "9 of 11 grid points already in" in capsys.readouterr().err
     assert all(os.path.exists(p) for p in gone)
     assert open(os.path.join(default_sweep, "sweep.csv")).read() == table
 
