@@ -5,8 +5,8 @@
                                      [--per-cluster]
 
 3S3L: the shipped (12,6) JKR catalogue (ratio 1.4, cutoff 2.5).  LJ7: the monodisperse 2D
-Lennard-Jones 7-cluster without cutoff, built here (`clusters build --ratio 1 --cutoff none
---compositions 7S0L`).  For every temperature and seed, `sample --protocol equilibrium
+Lennard-Jones 7-cluster without cutoff, built here (htst_check.lj7: `clusters build --ratio 1
+--cutoff none --compositions 7S0L`, then `clusters connect`).  For every temperature and seed, `sample --protocol equilibrium
 --replicas K --t-max T1` (the library call behind it) with the default 4 chains; errors are
 those of the batch means (10 batches per chain).  Columns:
 
@@ -24,24 +24,15 @@ those of the batch means (10 batches per chain).  Columns:
 from __future__ import annotations
 
 import argparse
-import os
-import subprocess
-import sys
 import tempfile
 import time
 
 import numpy as np
+from htst_check import lj7         # this folder is on sys.path when the script runs
 
 from landscape.sampling.run import run_protocol
 from landscape.storage.hdf5 import read_catalog, resolve_catalog
 from landscape.thermodynamics.harmonic import heat_capacity, occupation
-
-
-def lj7_catalog(folder):
-    path = os.path.join(folder, "lj7.h5")
-    subprocess.run([sys.executable, "-m", "landscape.cli", "build", "--ratio", "1", "--cutoff", "none",
-                    "--compositions", "7S0L", "--out", path, "--quiet"], check=True, stdout=subprocess.DEVNULL)
-    return read_catalog(path)
 
 
 def main():
@@ -61,7 +52,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for system in args.systems.split(","):
             if system == "LJ7":
-                catalog, key = lj7_catalog(tmp), (7, 0)
+                catalog, key = lj7(tmp)
             else:
                 catalog = read_catalog(resolve_catalog("lj12-6_jkr"))
                 key = next(k for k, e in catalog.entries.items() if e.name == system)
