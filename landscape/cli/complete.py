@@ -22,7 +22,7 @@ def run(args) -> int:
     from landscape.storage.hdf5 import read_catalog
     from landscape.storage.updates import merge_completeness, update_catalog
 
-    catalog = read_catalog(args.catalog)
+    catalog = read_catalog(args.catalog, lazy=True)
     entries = select_entries(catalog, args.n, args.composition)
     hopping, survey = hopping_settings(args), survey_settings(args)
     checks = run_completeness(catalog, entries, hopping, workers(args), progress_wanted(args), survey)

@@ -34,7 +34,7 @@ def run(args) -> int:
     from landscape.transitions.connect import connect
     from landscape.storage.updates import merge_transition_states, update_catalog
 
-    catalog = read_catalog(args.catalog)
+    catalog = read_catalog(args.catalog, lazy=True)
     entries = select_entries(catalog, args.n, args.composition)
     settings = ConnectSettings(perturbations=args.perturbations, perturbation_size=args.perturbation_size,
                                walks=args.walks, seed=seed(args))

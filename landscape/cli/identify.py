@@ -20,7 +20,7 @@ def run(args) -> int:
     from landscape.analysis.identify import identify
     from landscape.storage.updates import merge_minima, update_catalog
 
-    catalog = read_catalog(args.catalog)
+    catalog = read_catalog(args.catalog, lazy=True)
     frames = read_frames(args.file, args.scale)
     rows, found, hints = [], [], set()
     for k, (positions, species) in enumerate(frames, start=1):

@@ -32,7 +32,7 @@ def run(args) -> int:
     from landscape.errors import InputError
     from landscape.views.export import cluster_record, transition_state_record
 
-    catalog = read_catalog(args.catalog)
+    catalog = read_catalog(args.catalog, lazy=True)
     if args.n is not None and args.n not in catalog.levels():
         raise InputError(f"N = {args.n} is not in {args.catalog} "
                          f"(it holds N = {', '.join(map(str, catalog.levels()))})")

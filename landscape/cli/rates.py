@@ -42,7 +42,7 @@ def run(args) -> int:
     from landscape.thermodynamics.rates import (committors, direct_rates, first_passage, first_passage_kmc,
                                                 first_passage_linear, members, network)
 
-    catalog = read_catalog(args.catalog)
+    catalog = read_catalog(args.catalog, lazy=True)
     entry = one_entry(catalog, args.composition, args.catalog)
     source, target = _indices(args.source, "--from"), _indices(args.target, "--to")
     if not 0 <= args.kmc <= 10**7:

@@ -68,7 +68,7 @@ def run(args) -> int:
     from landscape.storage.addresses import one_entry
     from landscape.storage.hdf5 import read_catalog
 
-    catalog = read_catalog(args.catalog)
+    catalog = read_catalog(args.catalog, lazy=True)
     entry = one_entry(catalog, args.composition, args.catalog)
     if args.min_classified is not None and not 0 <= args.min_classified <= 1:
         raise InputError(f"--min-classified must be a fraction in [0, 1], got {args.min_classified}")

@@ -290,7 +290,7 @@ class Catalog:
 
     @property
     def nmax(self) -> int:
-        return max((e.n for e in self.entries.values()), default=0)
+        return max((n_s + n_l for n_s, n_l in self.entries), default=0)
 
     def __repr__(self) -> str:
         clusters = sum(len(e.clusters) for e in self.entries.values())
@@ -298,10 +298,12 @@ class Catalog:
                 f"{len(self.entries)} compositions, {clusters} clusters)")
 
     def levels(self) -> list[int]:
-        return sorted({e.n for e in self.entries.values()})
+        return sorted({n_s + n_l for n_s, n_l in self.entries})
 
     def at(self, n: int) -> list[CompositionEntry]:
-        return sorted((e for e in self.entries.values() if e.n == n), key=lambda e: -e.n_s)
+        """The compositions of n bubbles, most S first.  Goes by the keys, so that a catalogue
+        read lazily (storage.hdf5.read_catalog) loads only these."""
+        return [self.entries[key] for key in sorted((k for k in self.entries if sum(k) == n), key=lambda k: -k[0])]
 
 
 def index_minima(minima: list[Cluster]) -> tuple[list[Cluster], list[Cluster]]:

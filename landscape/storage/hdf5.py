@@ -27,11 +27,13 @@ Writes go to a temporary file in the same folder, renamed into place at the end.
 """
 from __future__ import annotations
 
+import collections.abc
 import datetime as _dt
 import json
 import math
 import os
 import re
+import shutil
 
 import h5py
 import numpy as np
@@ -220,48 +222,92 @@ def _text(value) -> str:
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
+def _write_root(f: h5py.File, catalog: Catalog) -> None:
+    """The file's attributes: format, potential, rules, growth settings, nmax, provenance."""
+    p = catalog.potential
+    a = f.attrs
+    a["format"] = FORMAT
+    a["format_version"] = FORMAT_VERSION
+    a["package_version"] = __version__
+    a["created"] = catalog.meta.get("created") or _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+    a["potential_m"], a["potential_n"] = p.m, p.n
+    a["mixing"], a["ratio"], a["cutoff"] = p.mixing, p.ratio, p.cutoff
+    a["sigma_S"], a["sigma_L"] = p.diameters
+    a["well_width"] = p.well_width()
+    a["contact_rule"] = CONTACT_RULE
+    a["canonical_geometry_rule"] = CANONICAL_GEOMETRY_RULE
+    a["index_rule"] = INDEX_RULE
+    a["species_codes"] = "0 = S (small), 1 = L (large)"
+    a["units"] = "energy eps_LL, length sigma_LL (sigma_L = 1), mass 1, k_B = 1"
+    for key, value in catalog.settings.as_dict().items():
+        a[f"growth_{key}"] = value
+    a["nmax"] = catalog.nmax
+    a["provenance"] = json.dumps(extended(catalog.meta.get("provenance", [])))
+
+
+def _group_name(key: tuple[int, int]) -> str:
+    return f"N{key[0] + key[1]}/{composition_name(*key)}"
+
+
+def _write_entry(f: h5py.File, entry: CompositionEntry) -> None:
+    """One composition's group: its attributes, minima, variants, transition states, samples."""
+    g = f.create_group(_group_name((entry.n_s, entry.n_l)))
+    counts = entry.class_counts()
+    g.attrs.update({"n": entry.n, "n_S": entry.n_s, "n_L": entry.n_l,
+                    "n_clusters": len(entry.clusters), "n_variants": len(entry.variants),
+                    **{f"n_{k}": v for k, v in counts.items()},
+                    **{f"stats_{k}": int(entry.stats.get(k, 0)) for k in STAT_KEYS}})
+    g.attrs.update({f"complete_{k}": v for k, v in entry.completeness.items()})
+    if entry.completeness_history:
+        g.attrs["complete_history"] = json.dumps(entry.completeness_history, sort_keys=True)
+    _write_minima(g, entry.clusters, entry.n)
+    _write_minima(g.create_group("variants"), entry.variants, entry.n)
+    if entry.connect:
+        _write_transition_states(g.create_group("transition_states"), entry)
+    samples = g.create_group("samples")
+    for sample in entry.samples.values():
+        _write_sample(samples.create_group(sample.name), sample, entry.n)
+
+
+# HDF5 reuses only part of the space a replaced group frees (tens of kB per small write for a
+# shipped catalogue, with the persistent free-space manager the files are made with).  So a file
+# that has grown by more than this share since it was last written whole is written whole again,
+# which compacts it: the extra work is at most one full write per that much growth.
+_MAX_GROWTH = 0.5
+_LIBVER = ("v110", "latest")      # single-chunk datasets: no B-tree each
+
+
 def write_catalog(catalog: Catalog, path: str) -> None:
     """Write atomically (landscape.storage.atomic: a temporary file beside `path`, then a rename; SIGINT
-    and SIGTERM wait for the write).  A file it replaces keeps its permissions."""
+    and SIGTERM wait for the write).  A file it replaces keeps its permissions.
+
+    A catalogue read lazily from the file at `path` (read_catalog(..., lazy=True), as
+    storage.updates does under the lock) and the file unchanged since: the temporary file is a
+    byte copy of the file with only the compositions that were loaded (or added, or removed)
+    written again, so that a write costs what it changes plus one copy of the bytes, not a
+    rewrite of every composition.  Either way the file is replaced by one rename."""
+    entries = catalog.entries
+    in_place = isinstance(entries, LazyEntries) and entries.copy_is_safe(path)
     try:
         with atomic_file(path, defer=True) as tmp:
-            with h5py.File(tmp, "w", libver=("v110", "latest")) as f:   # single-chunk datasets: no B-tree each
-                p = catalog.potential
-                a = f.attrs
-                a["format"] = FORMAT
-                a["format_version"] = FORMAT_VERSION
-                a["package_version"] = __version__
-                a["created"] = catalog.meta.get("created") or _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-                a["potential_m"], a["potential_n"] = p.m, p.n
-                a["mixing"], a["ratio"], a["cutoff"] = p.mixing, p.ratio, p.cutoff
-                a["sigma_S"], a["sigma_L"] = p.diameters
-                a["well_width"] = p.well_width()
-                a["contact_rule"] = CONTACT_RULE
-                a["canonical_geometry_rule"] = CANONICAL_GEOMETRY_RULE
-                a["index_rule"] = INDEX_RULE
-                a["species_codes"] = "0 = S (small), 1 = L (large)"
-                a["units"] = "energy eps_LL, length sigma_LL (sigma_L = 1), mass 1, k_B = 1"
-                for key, value in catalog.settings.as_dict().items():
-                    a[f"growth_{key}"] = value
-                a["nmax"] = catalog.nmax
-                a["provenance"] = json.dumps(extended(catalog.meta.get("provenance", [])))
-                for entry in sorted(catalog.entries.values(), key=lambda e: (e.n, -e.n_s)):
-                    g = f.create_group(f"N{entry.n}/{entry.name}")
-                    counts = entry.class_counts()
-                    g.attrs.update({"n": entry.n, "n_S": entry.n_s, "n_L": entry.n_l,
-                                    "n_clusters": len(entry.clusters), "n_variants": len(entry.variants),
-                                    **{f"n_{k}": v for k, v in counts.items()},
-                                    **{f"stats_{k}": int(entry.stats.get(k, 0)) for k in STAT_KEYS}})
-                    g.attrs.update({f"complete_{k}": v for k, v in entry.completeness.items()})
-                    if entry.completeness_history:
-                        g.attrs["complete_history"] = json.dumps(entry.completeness_history, sort_keys=True)
-                    _write_minima(g, entry.clusters, entry.n)
-                    _write_minima(g.create_group("variants"), entry.variants, entry.n)
-                    if entry.connect:
-                        _write_transition_states(g.create_group("transition_states"), entry)
-                    samples = g.create_group("samples")
-                    for sample in entry.samples.values():
-                        _write_sample(samples.create_group(sample.name), sample, entry.n)
+            if in_place:
+                shutil.copyfile(os.path.realpath(path), tmp)
+                with h5py.File(tmp, "r+", libver=_LIBVER) as f:
+                    _write_root(f, catalog)
+                    for key in entries.stale_groups():
+                        if _group_name(key) in f:
+                            del f[_group_name(key)]
+                    for entry in entries.loaded():
+                        _write_entry(f, entry)
+                    for level in [name for name, g in f.items() if len(g) == 0]:
+                        del f[level]
+            else:
+                with h5py.File(tmp, "w", libver=_LIBVER, fs_strategy="fsm", fs_persist=True) as f:
+                    _write_root(f, catalog)
+                    for entry in sorted(catalog.entries.values(), key=lambda e: (e.n, -e.n_s)):
+                        _write_entry(f, entry)
+                with h5py.File(tmp, "r+") as f:
+                    f.attrs["compacted_size"] = os.path.getsize(tmp)
     except (OSError, RuntimeError) as exc:   # h5py reports a full disk as RuntimeError
         raise InputError(f"cannot write {path}: {_reason(exc)}; the file is unchanged") from None
 
@@ -342,67 +388,173 @@ def _load_composition(path: str, level_name: str, name: str, group) -> tuple[int
     return n_s, n_l, minima, variants
 
 
-def read_catalog(path: str) -> Catalog:
-    """Read a catalogue, checking it against its schema; InputError (one line naming the first
-    problem) if the file is missing, not a catalogue, of a newer format, damaged or malformed."""
-    if os.path.isdir(path):
-        raise InputError(f"{path} is a directory, not a catalogue file")
-    if not os.path.isfile(path):
-        shipped = ", ".join(shipped_catalogs())
-        raise InputError(f"no such catalogue file: {path}" + (f" (shipped catalogues: {shipped})" if shipped else ""))
+def _read_entry(path: str, level_name: str, name: str, g) -> CompositionEntry:
+    """One composition group as a CompositionEntry, checked (InputError naming file and group)."""
     try:
-        with h5py.File(path, "r") as f:
-            a = f.attrs
-            if _text(a.get("format", "")) != FORMAT:
-                raise InputError(f"{path} is an HDF5 file but not a bubble-cluster catalogue")
-            version = int(a.get("format_version", 0))
-            if not 1 <= version <= FORMAT_VERSION:
-                raise InputError(f"{path} has catalogue format version {version}; this package reads "
-                                 f"1..{FORMAT_VERSION} (upgrade the package)")
-            cutoff = float(a["cutoff"])
-            potential = Potential(float(a["potential_m"]), float(a["potential_n"]), _text(a["mixing"]),
-                                  float(a["ratio"]), math.inf if math.isinf(cutoff) else cutoff)
-            settings = GrowthSettings.from_dict({k[len("growth_"):]: _plain(v) for k, v in a.items()
-                                                 if k.startswith("growth_")})
-            catalog = Catalog(potential, settings, meta={
-                "created": _text(a["created"]), "package_version": _text(a["package_version"]),
-                "format_version": version, "checksums": version >= 3,
-                "provenance": json.loads(_text(a["provenance"])) if "provenance" in a else []})
-            for level_name, level in f.items():
-                if not isinstance(level, h5py.Group) or not level_name.startswith("N"):
-                    raise InputError(f"{path}:/{level_name} is not a size group (N2, N3, ...)")
-                for name, g in level.items():
-                    n_s, n_l, minima, variants = _load_composition(path, level_name, name, g)
-                    attrs = {k: v for k, v in g.attrs.items()}      # one read of the attributes
-                    stats = {k: int(attrs[f"stats_{k}"]) for k in STAT_KEYS if f"stats_{k}" in attrs}
-                    entry = CompositionEntry(n_s, n_l, _read_minima(minima), _read_minima(variants), stats)
-                    entry.completeness = {k[len("complete_"):]: _plain(v) for k, v in attrs.items()
-                                          if k.startswith("complete_") and k != "complete_history"}
-                    if "complete_history" in attrs:
-                        entry.completeness_history = json.loads(_text(attrs["complete_history"]))
-                    if "transition_states" in g:
-                        try:
-                            entry.transition_states, entry.connect = _read_transition_states(
-                                g["transition_states"], entry)
-                        except InputError as exc:
-                            if str(exc).startswith(path):
-                                raise
-                            raise InputError(f"{path}:/{level_name}/{name}/transition_states{exc}") from None
-                    for sname, sg in g.get("samples", {}).items():
-                        try:
-                            entry.samples[sname] = _read_sample(sname, sg, len(entry.clusters))
-                        except InputError as exc:
-                            if str(exc).startswith(path):
-                                raise
-                            raise InputError(f"{path}:/{level_name}/{name}/{exc}") from None
-                    catalog.entries[(n_s, n_l)] = entry
-            return catalog
+        n_s, n_l, minima, variants = _load_composition(path, level_name, name, g)
+        attrs = {k: v for k, v in g.attrs.items()}      # one read of the attributes
+        stats = {k: int(attrs[f"stats_{k}"]) for k in STAT_KEYS if f"stats_{k}" in attrs}
+        entry = CompositionEntry(n_s, n_l, _read_minima(minima), _read_minima(variants), stats)
+        entry.completeness = {k[len("complete_"):]: _plain(v) for k, v in attrs.items()
+                              if k.startswith("complete_") and k != "complete_history"}
+        if "complete_history" in attrs:
+            entry.completeness_history = json.loads(_text(attrs["complete_history"]))
+        if "transition_states" in g:
+            try:
+                entry.transition_states, entry.connect = _read_transition_states(g["transition_states"], entry)
+            except InputError as exc:
+                if str(exc).startswith(path):
+                    raise
+                raise InputError(f"{path}:/{level_name}/{name}/transition_states{exc}") from None
+        for sname, sg in g.get("samples", {}).items():
+            try:
+                entry.samples[sname] = _read_sample(sname, sg, len(entry.clusters))
+            except InputError as exc:
+                if str(exc).startswith(path):
+                    raise
+                raise InputError(f"{path}:/{level_name}/{name}/{exc}") from None
+        return entry
     except InputError as exc:
         if str(exc).startswith(path):
             raise
         raise InputError(f"{path}: {exc}") from None
     except (OSError, KeyError, ValueError, TypeError, AttributeError, IndexError) as exc:
         raise InputError(f"{path} is not a readable catalogue ({type(exc).__name__}: {exc})") from None
+
+
+class LazyEntries(collections.abc.MutableMapping):
+    """The compositions of a catalogue file, (n_s, n_l) -> CompositionEntry, each read and
+    checked the first time it is used (the file stays open, read-only, until every one is: a file
+    renamed over it meanwhile does not change what this one reads).  Records which were loaded,
+    added or removed, so that write_catalog rewrites only those.  A copy or a pickle is a plain
+    dict of every composition."""
+
+    def __init__(self, path: str, f: h5py.File, groups: dict, growth: float | None):
+        self.path, self._file = path, f
+        self._groups = groups                  # key -> (level name, composition name) in the file
+        self._order = dict.fromkeys(groups)    # every key now, in the file's order, then added ones
+        self._loaded: dict = {}
+        self._growth = growth                  # size / size when last written whole (None: unknown)
+        st = os.fstat(f.id.get_vfd_handle())
+        self._source = (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
+        if not groups:
+            self.close()
+
+    def __getitem__(self, key):
+        if key in self._loaded:
+            return self._loaded[key]
+        if key not in self._order:
+            raise KeyError(key)
+        level_name, name = self._groups[key]
+        self._loaded[key] = _read_entry(self.path, level_name, name, self._file[level_name][name])
+        if len(self._loaded) == len(self._order):
+            self.close()
+        return self._loaded[key]
+
+    def __setitem__(self, key, entry) -> None:
+        self._order[key] = None
+        self._loaded[key] = entry
+
+    def __delitem__(self, key) -> None:
+        del self._order[key]
+        self._loaded.pop(key, None)
+
+    def __contains__(self, key) -> bool:
+        return key in self._order
+
+    def __iter__(self):
+        return iter(list(self._order))
+
+    def __len__(self) -> int:
+        return len(self._order)
+
+    def __reduce__(self):
+        return dict, (list(self.items()),)
+
+    def load_all(self) -> None:
+        for key in self._order:
+            self[key]
+
+    def close(self) -> None:
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+
+    def loaded(self) -> list[CompositionEntry]:
+        """The compositions that were read, set or added: the ones a write must store again."""
+        return [self._loaded[key] for key in self._order if key in self._loaded]
+
+    def stale_groups(self) -> list[tuple[int, int]]:
+        """The file's composition groups a write replaces or removes."""
+        return [key for key in self._groups if key in self._loaded or key not in self._order]
+
+    def copy_is_safe(self, path: str) -> bool:
+        """Whether a write to `path` may start from a byte copy of the file: it is the file these
+        entries were read from, unchanged, of the current format, and not grown by more than
+        _MAX_GROWTH since it was last written whole."""
+        try:
+            st = os.stat(os.path.realpath(path))
+        except OSError:
+            return False
+        return ((st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns) == self._source
+                and self._growth is not None and self._growth <= 1 + _MAX_GROWTH)
+
+
+def read_catalog(path: str, lazy: bool = False) -> Catalog:
+    """Read a catalogue, checking it against its schema; InputError (one line naming the first
+    problem) if the file is missing, not a catalogue, of a newer format, damaged or malformed.
+    lazy: each composition is read and checked when first used (LazyEntries), so that a command
+    that uses one composition of a large file reads that one; the problems of a composition
+    surface when it is used."""
+    if os.path.isdir(path):
+        raise InputError(f"{path} is a directory, not a catalogue file")
+    if not os.path.isfile(path):
+        shipped = ", ".join(shipped_catalogs())
+        raise InputError(f"no such catalogue file: {path}" + (f" (shipped catalogues: {shipped})" if shipped else ""))
+    f = None
+    try:
+        f = h5py.File(path, "r")
+        a = f.attrs
+        if _text(a.get("format", "")) != FORMAT:
+            raise InputError(f"{path} is an HDF5 file but not a bubble-cluster catalogue")
+        version = int(a.get("format_version", 0))
+        if not 1 <= version <= FORMAT_VERSION:
+            raise InputError(f"{path} has catalogue format version {version}; this package reads "
+                             f"1..{FORMAT_VERSION} (upgrade the package)")
+        cutoff = float(a["cutoff"])
+        potential = Potential(float(a["potential_m"]), float(a["potential_n"]), _text(a["mixing"]),
+                              float(a["ratio"]), math.inf if math.isinf(cutoff) else cutoff)
+        settings = GrowthSettings.from_dict({k[len("growth_"):]: _plain(v) for k, v in a.items()
+                                             if k.startswith("growth_")})
+        meta = {"created": _text(a["created"]), "package_version": _text(a["package_version"]),
+                "format_version": version, "checksums": version >= 3,
+                "provenance": json.loads(_text(a["provenance"])) if "provenance" in a else []}
+        groups = {}
+        for level_name, level in f.items():
+            if not isinstance(level, h5py.Group) or not level_name.startswith("N"):
+                raise InputError(f"{path}:/{level_name} is not a size group (N2, N3, ...)")
+            for name in level:
+                try:
+                    groups[parse_composition(name)] = (level_name, name)
+                except InputError as exc:
+                    raise InputError(f"{path}:/{level_name}/{name}: {exc}") from None
+        growth = (os.fstat(f.id.get_vfd_handle()).st_size / max(int(a["compacted_size"]), 1)
+                  if "compacted_size" in a and version == FORMAT_VERSION else None)
+        entries = LazyEntries(path, f, groups, growth)
+        catalog = Catalog(potential, settings, entries=entries, meta=meta)
+        f = None                # the entries own it now
+        if not lazy:
+            entries.load_all()
+        return catalog
+    except InputError as exc:
+        if str(exc).startswith(path):
+            raise
+        raise InputError(f"{path}: {exc}") from None
+    except (OSError, KeyError, ValueError, TypeError, AttributeError, IndexError) as exc:
+        raise InputError(f"{path} is not a readable catalogue ({type(exc).__name__}: {exc})") from None
+    finally:
+        if f is not None:
+            f.close()
 
 
 def _plain(v):

@@ -5,7 +5,9 @@ exclusive lock (`fcntl.flock` on the hidden lock file `.NAME.lock` beside the
 catalogue), re-reads the catalogue as it is now (another command may have
 changed it meanwhile), merges its result into that, writes it atomically
 (temporary file, then rename, so a reader never sees a partial file) and
-releases the lock.  flock works between processes of one machine and, on Linux,
+releases the lock.  The re-read is lazy and the write copies the file's bytes and stores again
+only the compositions the merge touched (storage.hdf5.write_catalog), so a small result costs
+a small write whatever the size of the catalogue.  flock works between processes of one machine and, on Linux,
 on NFS (where the kernel maps it to a POSIX byte-range lock); on a file system
 without working locks (some FUSE mounts) concurrent writers are not safe.
 
@@ -106,7 +108,7 @@ def update_catalog(path: str, merge, computed: Catalog, check_parameters: bool =
     the real file is locked and rewritten, and its permissions are kept."""
     real = os.path.realpath(path)
     with locked(real):
-        current = read_catalog(real) if os.path.exists(real) else None
+        current = read_catalog(real, lazy=True) if os.path.exists(real) else None
         try:
             try:
                 check_writable(real)
