@@ -8,7 +8,7 @@ import numpy as np
 from landscape.errors import InputError
 from landscape.potentials.pair import S, L
 
-NMAX_LIMIT = 10   # the largest cluster size any command accepts
+NMAX_LIMIT = 11   # the largest cluster size any command accepts
 
 # ASCII digits only: int() would read Arabic-Indic or fullwidth digits as 0-9
 _PATTERN = re.compile(r"^\s*([0-9]+)\s*S\s*([0-9]+)\s*L\s*$", re.IGNORECASE | re.ASCII)

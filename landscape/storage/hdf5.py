@@ -28,6 +28,7 @@ Writes go to a temporary file in the same folder, renamed into place at the end.
 from __future__ import annotations
 
 import collections.abc
+import contextlib
 import datetime as _dt
 import json
 import math
@@ -388,9 +389,22 @@ def _load_composition(path: str, level_name: str, name: str, group) -> tuple[int
     return n_s, n_l, minima, variants
 
 
+@contextlib.contextmanager
+def _named_errors(path: str):
+    """Every failure of reading `path` as one InputError that starts with the path."""
+    try:
+        yield
+    except InputError as exc:
+        if str(exc).startswith(path):
+            raise
+        raise InputError(f"{path}: {exc}") from None
+    except (OSError, KeyError, ValueError, TypeError, AttributeError, IndexError) as exc:
+        raise InputError(f"{path} is not a readable catalogue ({type(exc).__name__}: {exc})") from None
+
+
 def _read_entry(path: str, level_name: str, name: str, g) -> CompositionEntry:
     """One composition group as a CompositionEntry, checked (InputError naming file and group)."""
-    try:
+    with _named_errors(path):
         n_s, n_l, minima, variants = _load_composition(path, level_name, name, g)
         attrs = {k: v for k, v in g.attrs.items()}      # one read of the attributes
         stats = {k: int(attrs[f"stats_{k}"]) for k in STAT_KEYS if f"stats_{k}" in attrs}
@@ -414,12 +428,6 @@ def _read_entry(path: str, level_name: str, name: str, g) -> CompositionEntry:
                     raise
                 raise InputError(f"{path}:/{level_name}/{name}/{exc}") from None
         return entry
-    except InputError as exc:
-        if str(exc).startswith(path):
-            raise
-        raise InputError(f"{path}: {exc}") from None
-    except (OSError, KeyError, ValueError, TypeError, AttributeError, IndexError) as exc:
-        raise InputError(f"{path} is not a readable catalogue ({type(exc).__name__}: {exc})") from None
 
 
 class LazyEntries(collections.abc.MutableMapping):
@@ -513,45 +521,40 @@ def read_catalog(path: str, lazy: bool = False) -> Catalog:
         raise InputError(f"no such catalogue file: {path}" + (f" (shipped catalogues: {shipped})" if shipped else ""))
     f = None
     try:
-        f = h5py.File(path, "r")
-        a = f.attrs
-        if _text(a.get("format", "")) != FORMAT:
-            raise InputError(f"{path} is an HDF5 file but not a bubble-cluster catalogue")
-        version = int(a.get("format_version", 0))
-        if not 1 <= version <= FORMAT_VERSION:
-            raise InputError(f"{path} has catalogue format version {version}; this package reads "
-                             f"1..{FORMAT_VERSION} (upgrade the package)")
-        cutoff = float(a["cutoff"])
-        potential = Potential(float(a["potential_m"]), float(a["potential_n"]), _text(a["mixing"]),
-                              float(a["ratio"]), math.inf if math.isinf(cutoff) else cutoff)
-        settings = GrowthSettings.from_dict({k[len("growth_"):]: _plain(v) for k, v in a.items()
-                                             if k.startswith("growth_")})
-        meta = {"created": _text(a["created"]), "package_version": _text(a["package_version"]),
-                "format_version": version, "checksums": version >= 3,
-                "provenance": json.loads(_text(a["provenance"])) if "provenance" in a else []}
-        groups = {}
-        for level_name, level in f.items():
-            if not isinstance(level, h5py.Group) or not level_name.startswith("N"):
-                raise InputError(f"{path}:/{level_name} is not a size group (N2, N3, ...)")
-            for name in level:
-                try:
-                    groups[parse_composition(name)] = (level_name, name)
-                except InputError as exc:
-                    raise InputError(f"{path}:/{level_name}/{name}: {exc}") from None
-        growth = (os.fstat(f.id.get_vfd_handle()).st_size / max(int(a["compacted_size"]), 1)
-                  if "compacted_size" in a and version == FORMAT_VERSION else None)
-        entries = LazyEntries(path, f, groups, growth)
-        catalog = Catalog(potential, settings, entries=entries, meta=meta)
-        f = None                # the entries own it now
-        if not lazy:
-            entries.load_all()
-        return catalog
-    except InputError as exc:
-        if str(exc).startswith(path):
-            raise
-        raise InputError(f"{path}: {exc}") from None
-    except (OSError, KeyError, ValueError, TypeError, AttributeError, IndexError) as exc:
-        raise InputError(f"{path} is not a readable catalogue ({type(exc).__name__}: {exc})") from None
+        with _named_errors(path):
+            f = h5py.File(path, "r")
+            a = f.attrs
+            if _text(a.get("format", "")) != FORMAT:
+                raise InputError(f"{path} is an HDF5 file but not a bubble-cluster catalogue")
+            version = int(a.get("format_version", 0))
+            if not 1 <= version <= FORMAT_VERSION:
+                raise InputError(f"{path} has catalogue format version {version}; this package reads "
+                                 f"1..{FORMAT_VERSION} (upgrade the package)")
+            cutoff = float(a["cutoff"])
+            potential = Potential(float(a["potential_m"]), float(a["potential_n"]), _text(a["mixing"]),
+                                  float(a["ratio"]), math.inf if math.isinf(cutoff) else cutoff)
+            settings = GrowthSettings.from_dict({k[len("growth_"):]: _plain(v) for k, v in a.items()
+                                                 if k.startswith("growth_")})
+            meta = {"created": _text(a["created"]), "package_version": _text(a["package_version"]),
+                    "format_version": version, "checksums": version >= 3,
+                    "provenance": json.loads(_text(a["provenance"])) if "provenance" in a else []}
+            groups = {}
+            for level_name, level in f.items():
+                if not isinstance(level, h5py.Group) or not level_name.startswith("N"):
+                    raise InputError(f"{path}:/{level_name} is not a size group (N2, N3, ...)")
+                for name in level:
+                    try:
+                        groups[parse_composition(name)] = (level_name, name)
+                    except InputError as exc:
+                        raise InputError(f"{path}:/{level_name}/{name}: {exc}") from None
+            growth = (os.fstat(f.id.get_vfd_handle()).st_size / max(int(a["compacted_size"]), 1)
+                      if "compacted_size" in a and version == FORMAT_VERSION else None)
+            entries = LazyEntries(path, f, groups, growth)
+            catalog = Catalog(potential, settings, entries=entries, meta=meta)
+            f = None                # the entries own it now
+            if not lazy:
+                entries.load_all()
+            return catalog
     finally:
         if f is not None:
             f.close()

@@ -142,6 +142,7 @@ BAD = [
     (["build", "--compositions", "3X3L"], "malformed composition"),
     (["build", "--nmax", "1"], "--nmax"),
     (["build", "--nmax", "40"], "--nmax"),
+    (["build", "--nmax", "12"], "between 2 and 11"),
     (["build", "--compositions", "4S4L", "--nmax", "6"], "N = 8 > --nmax 6"),
     (["build", "--cutoff", "abc"], "cutoff"),
     (["build", "--workers", "0"], "--workers"),
@@ -359,34 +360,35 @@ def test_a_build_stopped_during_its_check_resumes_with_the_unchecked(capsys, tmp
         assert record == other
 
 
-def test_every_command_takes_an_n10_catalogue(capsys, tmp_path):
-    """N up to 10 for every command: the monodisperse S line to N = 10 (checked from N = 8 on)."""
+def test_every_command_takes_an_n11_catalogue(capsys, tmp_path):
+    """N up to 11 (the limit) for every command: the monodisperse S line to N = 11 (checked from N = 8 on)."""
     from landscape.storage.hdf5 import read_catalog
-    path = str(tmp_path / "n10.h5")
-    code, out, err = run(capsys, "build", "--nmax", "10", "--compositions", "10S0L", "--out", path, "--workers", "2",
+    path = str(tmp_path / "n11.h5")
+    code, out, err = run(capsys, "build", "--nmax", "11", "--compositions", "11S0L", "--out", path, "--workers", "2",
                          "--quiet", "--steps", "100", "--chains", "2", "--quenches", "500")
     assert code == 0, err
-    entry = read_catalog(path).entries[(10, 0)]
+    entry = read_catalog(path).entries[(11, 0)]
     assert entry.clusters and entry.completeness["minima_after"] == len(entry.all_minima())
     code, out, _ = run(capsys, "counts", path)
-    assert code == 0 and "10S0L" in out
-    code, out, _ = run(capsys, "query", path, "--composition", "10S0L", "--format", "json")
+    assert code == 0 and "11S0L" in out
+    code, out, _ = run(capsys, "query", path, "--composition", "11S0L", "--format", "json")
     assert code == 0 and len(json.loads(out)) == len(entry.clusters)
-    code, out, err = run(capsys, "sample", path, "--composition", "10S0L", "--protocol", "quench", "--runs", "600",
+    code, out, err = run(capsys, "sample", path, "--composition", "11S0L", "--protocol", "quench", "--runs", "600",
                          "--seed", "1", "--quiet", "--workers", "2")
     assert code == 0, err
-    code, out, err = run(capsys, "connect", path, "--composition", "10S0L", "--quiet", "--workers", "2")
+    code, out, err = run(capsys, "connect", path, "--composition", "11S0L", "--quiet", "--workers", "2")
     assert code == 0, err
-    stored = read_catalog(path).entries[(10, 0)]
+    stored = read_catalog(path).entries[(11, 0)]
     assert stored.transition_states and stored.samples
-    for argv in (["plot", path, "--kind", "saturation", "--n", "10"],
-                 ["plot", path, "--kind", "disconnectivity", "--composition", "10S0L"],
-                 ["plot", path, "--kind", "gallery", "--composition", "10S0L"]):
+    for argv in (["plot", path, "--kind", "saturation", "--n", "11"],
+                 ["plot", path, "--kind", "disconnectivity", "--composition", "11S0L"],
+                 ["plot", path, "--kind", "gallery", "--composition", "11S0L"]):
         png = tmp_path / f"{argv[3]}.png"
         code, _, err = run(capsys, *argv, "--out", str(png))
         assert code == 0 and png.read_bytes()[:4] == b"\x89PNG", err
-    xyz = tmp_path / "n10.xyz"
-    code, _, err = run(capsys, "export", path, "--composition", "10S0L", "--format", "extxyz", "--out", str(xyz))
+    xyz = tmp_path / "n11.xyz"
+    code, _, err = run(capsys, "export", path, "--composition", "11S0L", "--format", "extxyz", "--out", str(xyz))
     assert code == 0 and xyz.read_text().count("Properties=") == len(stored.clusters), err
-    code, out, err = run(capsys, "paths", path, "--composition", "10S0L", "--from", "2", "--to", "1")
+    code, out, err = run(capsys, "paths", path, "--composition", "11S0L", "--from", "2", "--to", "1")
     assert code == 0 and "highest transition state" in out, err
+
