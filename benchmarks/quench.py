@@ -9,9 +9,11 @@ benchmarks/newton_from.py times the completeness check's handover), 'sample' the
 kernels (a one-off per process, about a second).  Two cores: two worker processes on
 independent halves, wall time.  If pele is importable, its compiled L-BFGS
 on the BLJCut potential (3D, starts with z = 0, so it stays in the plane) is
-timed on the same starts (both compositions) and the ratios printed; the kernel, the
-samples and pele take turns in each of the three rounds whose best is reported, so that a
-drift of this machine's speed hits them alike.
+timed on the same starts (both compositions) at its default tolerance (rms gradient < 1e-4)
+and at 1e-6, and the ratios printed; the kernel, the samples and pele take turns in each of
+the three rounds whose best is reported, so that a drift of this machine's speed hits them
+alike.  'marginal': the classified sample's rate between samples of runs/4 and runs runs on
+one core, its fixed cost per sample printed apart.
 """
 from __future__ import annotations
 
@@ -39,6 +41,7 @@ def starts_for(n_s, n_l, potential, runs, seed=0):
 
 
 REPEATS = 3   # every rate is the best of three runs: this shared machine's timings scatter by ~20 %
+PELE_TOLS = (1e-4, 1e-6)   # pele's LBFGS_CPP default tolerance (rms gradient), and a tighter one
 
 
 def kernel_quencher(potential, species, starts, pull=0.0, newton_from=NEWTON_FROM):
@@ -83,7 +86,25 @@ def sample_quencher(entry, potential, settings, runs, workers):
     return once
 
 
-def pele_quencher(potential, species, starts):
+def marginal_sample_rate(entry, potential, settings, runs):
+    """(marginal runs per second, fixed seconds) of a classified quench sample on one core: the
+    slope between samples of runs // 4 and runs runs (best of REPEATS each), and the
+    intercept (the sample's own set-up: classifier, tasks, merging)."""
+    small, large = runs // 4, runs
+    times = {}
+    for n in (small, large):
+        best = np.inf
+        for _ in range(REPEATS):
+            LABELS.clear()
+            t = time.perf_counter()
+            sample_quench(entry, potential, settings, n, 1, "bench", workers=1)
+            best = min(best, time.perf_counter() - t)
+        times[n] = best
+    marginal = (large - small) / (times[large] - times[small])
+    return marginal, times[small] - small / marginal
+
+
+def pele_quencher(potential, species, starts, tol=1e-6):
     """A function that quenches `starts` once with pele (per second, share converged), or None and
     why not."""
     try:
@@ -105,9 +126,9 @@ def pele_quencher(potential, species, starts):
 
     def once():
         t = time.perf_counter()
-        converged = sum(bool(LBFGS_CPP(x, pot, tol=1e-6).run(10000).success) for x in xs3)
+        converged = sum(bool(LBFGS_CPP(x, pot, tol=tol).run(10000).success) for x in xs3)
         return len(xs3) / (time.perf_counter() - t), converged / len(xs3)
-    return once, "pele's test: rms grad < 1e-6"
+    return once, f"pele's test: rms grad < {tol:g}"
 
 
 def best_alternating(*quenchers):
@@ -139,12 +160,11 @@ def main():
         # once per process): a small sample of another seed first, so that the rate is the rate
         sample_quench(entry, potential, catalog.settings, 500, 2, "warm-up", workers=1)
         samples = [sample_quencher(entry, potential, catalog.settings, args.runs // 2, w) for w in (1, 2)]
-        pele, note = pele_quencher(potential, species, starts[: max(2000, args.runs // 10)])
+        peles = [pele_quencher(potential, species, starts[: max(2000, args.runs // 10)], tol) for tol in PELE_TOLS]
+        found = [q for q, _ in peles if q]
         (one, sampled_one, sampled_two, *pele_best), (conv, classified, _, *pele_conv) = best_alternating(
-            kernel, *samples, *([pele] if pele else []))
-        pele_rate = pele_best[0] if pele else None
-        if pele:
-            note = f"converged {pele_conv[0]:.3f} ({note})"
+            kernel, *samples, *found)
+        marginal, fixed = marginal_sample_rate(entry, potential, catalog.settings, args.runs)
         two = kernel_rate_two_cores(potential, species, starts)
         rows.append((f"{n_s}S{n_l}L", "kernel, 1 core", one, f"converged {conv:.4f} (max|grad| < 1e-10)"))
         rows.append((f"{n_s}S{n_l}L", "kernel, 2 cores", two, ""))
@@ -152,10 +172,14 @@ def main():
             rows.append((f"{n_s}S{n_l}L", f"sample with classification, {workers} core(s)", rate,
                          f"{classified:.0f} classified"))
         name = f"{n_s}S{n_l}L"
-        rows.append((name, "pele LBFGS_CPP + BLJCut, 1 core", pele_rate, note))
-        if pele_rate:
-            rows.append((name, "ratio kernel/pele (1 core)", one / pele_rate, ""))
-            rows.append((name, "ratio classified sample/pele (1 core)", sampled_one / pele_rate, ""))
+        rows.append((name, "sample, marginal rate, 1 core", marginal, f"fixed cost {fixed:.3f} s per sample"))
+        if not found:
+            rows.append((name, "pele LBFGS_CPP + BLJCut, 1 core", None, peles[0][1]))
+        for tol, (_, note), rate, share in zip(PELE_TOLS, peles, pele_best, pele_conv):
+            rows.append((name, f"pele LBFGS_CPP + BLJCut, tol {tol:g}, 1 core", rate, f"converged {share:.3f} ({note})"))
+            rows.append((name, f"ratio kernel/pele at {tol:g} (1 core)", one / rate, ""))
+            rows.append((name, f"ratio classified sample/pele at {tol:g} (1 core)", sampled_one / rate, ""))
+            rows.append((name, f"ratio marginal sample/pele at {tol:g} (1 core)", marginal / rate, ""))
     print(f"# quench throughput, LJ({args.potential}) {potential.mixing}, {args.runs} random starts, box packing 0.3")
     print(f"{'composition':<12} {'what':<44} {'per second':>12}  note")
     for comp, what, rate, note in rows:

@@ -78,12 +78,11 @@ def run(args) -> int:
         plots.thermo(catalog, entry, parse_temperatures("0.01:0.5:200"), out)
         return _wrote(out)
     if args.kind == "explain":
-        from landscape.thermodynamics.explain import cooling_parameters, predictions
+        from landscape.thermodynamics.explain import sample_predictions
         if args.sample not in entry.samples:
-            raise InputError("--kind explain needs --sample NAME of a cooling sample")
+            raise InputError("--kind explain needs --sample NAME of a cooling or insertion sample")
         sample = entry.samples[args.sample]
-        pred = predictions(entry, catalog.potential, *cooling_parameters(sample, None, None),
-                           entry.samples.get("quench"))
+        pred, _ = sample_predictions(catalog, entry, sample, basin_sample=entry.samples.get("quench"))
         out = args.out or f"{stem}_{entry.name}_explain.png"
         plots.explain(catalog, entry, sample, pred, out)
         return _wrote(out)

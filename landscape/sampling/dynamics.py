@@ -226,6 +226,91 @@ def insertion_runs(seeds, orders, sigma, eps, r_cut, m, n, diameters, side, t0, 
 
 
 @njit(cache=True)
+def insertion_steps(seeds, x0, species, piece, new_species, sigma, eps, r_cut, m, n, diameters, r_contact, side,
+                    t0, rate, dt, gamma):
+    """One step of protocol 2 from given pieces, once per seed: the pieces (in run k, bubble i
+    is at x0[k, 2i:2i+2] (x0 shape (M, 2n)), has species[i] and belongs to piece[i], 0..Q-1,
+    each piece in its own frame) each
+    turned by a random angle and put at rest at a uniformly random place in the closed cell
+    where all its bubbles are inside and none is in contact (r < r_contact) with another
+    piece's; one
+    bubble of species new_species inserted at a random non-overlapping position with kinetic
+    energy t0 in a random direction; all cooled from t0 to 0 at `rate`, as every insertion of
+    insertion_runs.  Returns x (M, 2(n+1)), the new bubble last, and ok (M,) (False: no
+    placement was found in 10,000 tries)."""
+    M = seeds.shape[0]
+    a = species.shape[0] + 1
+    Q = 0
+    for i in range(a - 1):
+        Q = max(Q, piece[i] + 1)
+    sp = np.empty(a, dtype=np.int64)
+    sp[:a - 1] = species
+    sp[a - 1] = new_species
+    out = np.zeros((M, 2 * a))
+    ok = np.ones(M, dtype=np.bool_)
+    n_steps = int(np.ceil(t0 / (rate * dt)))
+    x = np.zeros(2 * a)
+    for k in range(M):
+        np.random.seed(seeds[k])
+        x[:] = 0.0
+        for q in range(Q):
+            cx, cy, count = 0.0, 0.0, 0
+            for i in range(a - 1):
+                if piece[i] == q:
+                    cx += x0[k, 2 * i]
+                    cy += x0[k, 2 * i + 1]
+                    count += 1
+            cx /= count
+            cy /= count
+            placed = False
+            for _ in range(10000):
+                theta = 2.0 * np.pi * np.random.random()
+                c, s_ = np.cos(theta), np.sin(theta)
+                lo_x, hi_x, lo_y, hi_y = np.inf, -np.inf, np.inf, -np.inf
+                for i in range(a - 1):
+                    if piece[i] == q:
+                        dx, dy = x0[k, 2 * i] - cx, x0[k, 2 * i + 1] - cy
+                        x[2 * i] = c * dx - s_ * dy
+                        x[2 * i + 1] = s_ * dx + c * dy
+                        r = 0.5 * diameters[sp[i]]
+                        lo_x, hi_x = min(lo_x, x[2 * i] - r), max(hi_x, x[2 * i] + r)
+                        lo_y, hi_y = min(lo_y, x[2 * i + 1] - r), max(hi_y, x[2 * i + 1] + r)
+                if hi_x - lo_x > side or hi_y - lo_y > side:
+                    continue          # does not fit at this angle
+                ox = -lo_x + (side - (hi_x - lo_x)) * np.random.random()
+                oy = -lo_y + (side - (hi_y - lo_y)) * np.random.random()
+                clear = True
+                for i in range(a - 1):
+                    if piece[i] == q:
+                        x[2 * i] += ox
+                        x[2 * i + 1] += oy
+                for i in range(a - 1):
+                    if piece[i] != q:
+                        continue
+                    for j in range(a - 1):
+                        if piece[j] < q:
+                            dx, dy = x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1]
+                            if dx * dx + dy * dy < r_contact[sp[i], sp[j]] ** 2:
+                                clear = False
+                if clear:
+                    placed = True
+                    break
+            if not placed:
+                ok[k] = False
+                break
+        if not ok[k] or not random_placement(sp, diameters, sigma, side, x, a - 1, 10000):
+            ok[k] = False
+            continue
+        v = np.zeros(2 * a)
+        phi = 2.0 * np.pi * np.random.random()
+        v[2 * a - 2] = np.sqrt(2.0 * t0) * np.cos(phi)
+        v[2 * a - 1] = np.sqrt(2.0 * t0) * np.sin(phi)
+        langevin(x, v, sp, sigma, eps, r_cut, m, n, diameters, side, 0.0, t0, rate, n_steps, dt, gamma)
+        out[k] = x
+    return out, ok
+
+
+@njit(cache=True)
 def equilibrium_snapshots(seed, x0, species, sigma, eps, r_cut, m, n, diameters, radius, T, burn_in, interval,
                           count, dt, gamma):
     """Constant-temperature BAOAB in the container of `radius` from x0 (2N,): `burn_in` steps,

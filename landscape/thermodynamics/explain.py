@@ -1,6 +1,7 @@
 """Predictions of how often each cluster forms, held against a measured sample.
 
-Three predictions for a sample of a cooling protocol (T0, rate R in its parameters):
+Three predictions for a sample of a cooling protocol (T0, rate R in its parameters), and a
+fourth, assembly (landscape.sampling.assembly), for a protocol-2 (insertion) sample:
   equilibrium  the harmonic-superposition occupation at T0 (landscape.thermodynamics.harmonic);
   basin        the basin-volume null model: the probabilities of a random-quench sample
                (each cluster's share of the starts that drain into it);
@@ -64,3 +65,20 @@ def predictions(entry: CompositionEntry, potential, t0: float, rate: float,
         out["basin"] = basin_sample.probability.copy()
     out["kinetic"] = anneal(entry, potential, t0, rate)
     return out
+
+
+def sample_predictions(catalog, entry: CompositionEntry, sample: Sample, t0: float | None = None,
+                       rate: float | None = None, basin_sample: Sample | None = None, assembly_runs: int | None = None,
+                       seed: int = 0, workers: int = 1):
+    """(predictions {name: (K,)}, the assembly chain or None) for a stored sample: the three of
+    `predictions` at the sample's T0 and R (or those given), and for a protocol-2 sample the
+    assembly chain with its own settings."""
+    from landscape.sampling.assembly import RUNS_PER_STEP, predict_sample
+    t0, rate = cooling_parameters(sample, t0, rate)
+    out = predictions(entry, catalog.potential, t0, rate, basin_sample)
+    chain = None
+    if sample.protocol == "insertion":
+        chain = predict_sample(catalog, entry, sample, t0, rate, seed=seed, workers=workers,
+                               runs=RUNS_PER_STEP if assembly_runs is None else assembly_runs)
+        out["assembly"] = chain.probability
+    return out, chain

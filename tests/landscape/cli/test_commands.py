@@ -392,3 +392,24 @@ def test_every_command_takes_an_n11_catalogue(capsys, tmp_path):
     code, out, err = run(capsys, "paths", path, "--composition", "11S0L", "--from", "2", "--to", "1")
     assert code == 0 and "highest transition state" in out, err
 
+
+def test_explain_predicts_a_protocol2_sample_by_the_assembly_chain(capsys, tmp_path):
+    """A protocol-2 sample gets a fourth prediction, the assembly chain with the sample's own
+    settings, with the parent each cluster is mostly made from; the plot gets its panel."""
+    path = str(tmp_path / "c.h5")
+    assert run(capsys, "build", "--nmax", "4", "--out", path, "--quiet")[0] == 0
+    assert run(capsys, "connect", path, "--quiet")[0] == 0
+    code, _, err = run(capsys, "sample", path, "--protocol", "insertion", "--order", "LSLS", "--composition", "2S2L",
+                       "--runs", "300", "--quiet", "--name", "p2")
+    assert code == 0, err
+    code, out, err = run(capsys, "explain", path, "--composition", "2S2L", "--sample", "p2", "--assembly-runs", "40")
+    assert code == 0, err
+    assert "assembled_mostly_from" in out and "fragmented" in out
+    row = next(line.split() for line in out.splitlines() if line.strip().startswith("assembly "))
+    assert 0 <= float(row[1]) <= 1                  # its total variation to the sample
+    png = tmp_path / "e.png"
+    code, _, err = run(capsys, "plot", path, "--kind", "explain", "--composition", "2S2L", "--sample", "p2",
+                       "--out", str(png))
+    assert code == 0 and png.read_bytes()[:4] == b"\x89PNG", err
+    code, _, err = run(capsys, "explain", path, "--composition", "2S2L", "--sample", "p2", "--assembly-runs", "0")
+    assert code == 2 and "--assembly-runs" in err
