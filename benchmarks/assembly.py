@@ -2,9 +2,9 @@
 
     python benchmarks/assembly.py [--catalogs lj12-6_jkr,lj30-50_jkr] [--composition 3S3L]
                                   [--orders LLLSSS,SSSLLL,LSLSLS,random] [--t0 0.2] [--runs 2000]
-                                  [--runs-per-step 200] [--workers 2] [--timing]
+                                  [--chain-runs 2000] [--workers 2] [--timing]
 
-For each shipped catalogue and order: the chain's prediction (runs per step, seed 1) and a
+For each shipped catalogue and order: the chain's prediction (--chain-runs insertions per insertion step, seed 1) and a
 protocol-2 sample of --runs runs (seed 0) made now with the same settings; their total
 variation beside the 95 % quantile of the total variation that sampling alone gives (a
 multinomial draw of the sample's size against the chain's bootstrap redraws: Assembly.noise), the fragmented shares, and then, insertion by
@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 from landscape.model.composition import composition_name, parse_composition
-from landscape.sampling.assembly import check_levels, predict_insertion
+from landscape.sampling.assembly import RUNS, check_levels, predict_insertion
 from landscape.sampling.protocols import sample_protocol
 from landscape.storage.hdf5 import read_catalog, shipped_catalogs
 from landscape.settings import InsertionSettings
@@ -34,7 +34,7 @@ def main():
     ap.add_argument("--orders", default="LLLSSS,SSSLLL,LSLSLS,random")
     ap.add_argument("--t0", type=float, default=0.2)
     ap.add_argument("--runs", type=int, default=2000)
-    ap.add_argument("--runs-per-step", type=int, default=200)
+    ap.add_argument("--chain-runs", type=int, default=RUNS)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--timing", action="store_true")
     args = ap.parse_args()
@@ -42,14 +42,14 @@ def main():
     for name in args.catalogs.split(","):
         catalog = read_catalog(shipped_catalogs()[name], lazy=True)
         entry = catalog.entries[key]
-        print(f"# {name} {args.composition}, t0 = {args.t0}, chain {args.runs_per_step} runs per step, "
+        print(f"# {name} {args.composition}, t0 = {args.t0}, chain {args.chain_runs} runs per insertion, "
               f"protocol {args.runs} runs")
         print(f"{'order':>8} {'chain s':>8} {'protocol s':>10} {'TV':>6} {'noise95':>7} {'frag chain':>10} "
               f"{'frag protocol':>13}  first level beyond noise")
         for order in args.orders.split(","):
             settings = InsertionSettings(order=order, t0=args.t0)
             start = time.perf_counter()
-            chain = predict_insertion(catalog, key, settings, runs=args.runs_per_step, seed=1, workers=args.workers)
+            chain = predict_insertion(catalog, key, settings, runs=args.chain_runs, seed=1, workers=args.workers)
             t_chain = time.perf_counter() - start
             start = time.perf_counter()
             sample = sample_protocol(entry, catalog.potential, catalog.settings, settings, args.runs, 0, "check",
@@ -70,7 +70,7 @@ def main():
         keys = sorted((k for k in catalog.entries if 2 <= sum(k) <= 7), key=lambda k: (sum(k), -k[0]))
         start = time.perf_counter()
         for k in keys:
-            predict_insertion(catalog, k, InsertionSettings(t0=args.t0), runs=args.runs_per_step, seed=1,
+            predict_insertion(catalog, k, InsertionSettings(t0=args.t0), runs=args.chain_runs, seed=1,
                               workers=args.workers)
         print(f"# {name}: the chain (random order) for all {len(keys)} compositions N <= 7 "
               f"({', '.join(composition_name(*k) for k in keys[:2])}, ...): {time.perf_counter() - start:.1f} s "

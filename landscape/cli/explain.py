@@ -14,8 +14,8 @@ def add_arguments(p):
     p.add_argument("--t0", type=float, default=None, help="override the sample's T0")
     p.add_argument("--rate", type=float, default=None, help="override the sample's cooling rate")
     p.add_argument("--assembly-runs", type=int, default=None,
-                   help="protocol-2 samples: insertions per state and species of the assembly chain "
-                        "(landscape.sampling.assembly; default 200)")
+                   help="protocol-2 samples: the assembly chain's insertions per insertion step, shared among its "
+                        "states (landscape.sampling.assembly; default 2000)")
     add_seed(p)
     add_workers(p)
 
@@ -49,7 +49,7 @@ def run(args) -> int:
     print(format_table(["index", "energy_per_bubble", "class", "measured", "stderr"] + names + ["barrier_to_1"]
                        + (["assembled_mostly_from"] if made_from else []), rows))
     if made_from:
-        print(f"# assembly: chain of {chain.runs} insertions per state and species, seed {chain.seed}; fragmented "
+        print(f"# assembly: chain of {chain.runs} insertions per step, seed {chain.seed}; fragmented "
               f"{chain.fragmented:.3f} predicted, {sample.n_fragmented / max(sample.runs, 1):.3f} measured; "
               f"other {chain.lost['other']:.3f}, not placed {chain.lost['not_placed']:.3f}, pruned "
               f"{chain.lost['pruned']:.3f}; errors of the chain's probabilities up to {chain.stderr.max():.3f}; "

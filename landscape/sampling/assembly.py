@@ -53,10 +53,11 @@ from landscape.sampling.protocols import check_time_step
 from landscape.sampling.quench import box_side
 from landscape.settings import InsertionSettings, check_seed
 
-RUNS_PER_STEP = 200        # insertions from each state and species
-BOOTSTRAP = 200            # redraws for the errors
+RUNS = 2000                # insertions per insertion step, shared among the states by their chance
+MIN_RUNS = 20              # but at least this many from each state followed, for each species
+BOOTSTRAP = 100            # redraws for the errors
 MIN_SHARE = 1e-3           # states less likely than this are not followed (their share is `pruned`)
-GEOMETRIES = 16            # geometries kept of each piece whose graph the catalogue lacks
+GEOMETRIES = 256           # geometries kept of each piece whose graph the catalogue lacks
 # outcomes besides a state: the keys of a step's counts for the probability lost
 FRAGMENTS, OTHER, NOT_PLACED = "fragmented", "other", "not_placed"
 
@@ -286,16 +287,18 @@ def _propagate(first: dict, levels: list, counts_of) -> tuple[dict, dict, dict]:
 
 
 def predict_insertion(catalog: Catalog, composition: tuple[int, int], settings: InsertionSettings,
-                      runs: int = RUNS_PER_STEP, seed: int = 0, workers: int = 1,
+                      runs: int = RUNS, seed: int = 0, workers: int = 1,
                       bootstrap: int = BOOTSTRAP, min_share: float = MIN_SHARE) -> Assembly:
     """Protocol 2's probabilities for `composition` (n_S, n_L) in the insertion order of
-    `settings` (a fixed order, or 'random'), from `runs` insertions per state and species in
-    the cell protocol 2 uses for that composition.  Needs every smaller composition the order
-    passes through in the catalogue."""
+    `settings` (a fixed order, or 'random'), in the cell protocol 2 uses for that composition.
+    Each insertion step runs about `runs` insertions in all, shared among the (state, species)
+    pairs by their chance, at least MIN_RUNS each (so the chain costs about what a protocol
+    sample of `runs` runs does, and its likely states are the best measured).  Needs every
+    smaller composition the order passes through in the catalogue."""
     check_seed(seed)
     check_time_step(catalog.potential, settings.dt)
     if not 1 <= runs <= 100_000:
-        raise InputError(f"runs per step must be in [1, 100000], got {runs}")
+        raise InputError(f"runs per insertion must be in [1, 100000], got {runs}")
     if not 0 <= min_share < 1:
         raise InputError(f"min_share must be in [0, 1), got {min_share}")
     n_s, n_l = composition
@@ -320,14 +323,15 @@ def predict_insertion(catalog: Catalog, composition: tuple[int, int], settings: 
     level = dict(first)
     for k in range(1, N):
         steps, tasks = [], []
-        for state in sorted(level, key=lambda st: (-level[st], st)):
-            if level[state] < min_share:
-                continue
+        followed = [st for st in sorted(level, key=lambda st: (-level[st], st)) if level[st] >= min_share]
+        mass = sum(level[st] for st in followed)
+        for state in followed:
             placed = _composition_of(state)
-            x, species, piece = _geometry(catalog, state, kept, runs)
             for s, w in _weights(order, composition, placed, k):
+                n = max(MIN_RUNS, int(round(runs * w * level[state] / mass)))
+                x, species, piece = _geometry(catalog, state, kept, n)
                 digest = hashlib.sha1(repr((state, s, k)).encode()).digest()
-                seeds = np.random.SeedSequence(seed, spawn_key=tuple(digest[:8])).generate_state(runs)
+                seeds = np.random.SeedSequence(seed, spawn_key=tuple(digest[:8])).generate_state(n)
                 steps.append(Step(state, s, w, {}))
                 tasks.append(StepTask(state, x, species, piece, s, seeds, side, settings, potential, names,
                                       classifier if k == N - 1 else None))
@@ -364,7 +368,7 @@ def predict_insertion(catalog: Catalog, composition: tuple[int, int], settings: 
 
 
 def predict_sample(catalog: Catalog, entry, sample, t0: float | None = None, rate: float | None = None,
-                   runs: int = RUNS_PER_STEP, seed: int = 0, workers: int = 1) -> Assembly:
+                   runs: int = RUNS, seed: int = 0, workers: int = 1) -> Assembly:
     """The chain for a stored protocol-2 sample of `entry`, with the sample's own settings
     (order, T0, R, time step, friction, packing; t0 and rate override its T0 and R)."""
     if sample.protocol != "insertion":

@@ -73,12 +73,12 @@ def sample_predictions(catalog, entry: CompositionEntry, sample: Sample, t0: flo
     """(predictions {name: (K,)}, the assembly chain or None) for a stored sample: the three of
     `predictions` at the sample's T0 and R (or those given), and for a protocol-2 sample the
     assembly chain with its own settings."""
-    from landscape.sampling.assembly import RUNS_PER_STEP, predict_sample
+    from landscape.sampling.assembly import RUNS, predict_sample
     t0, rate = cooling_parameters(sample, t0, rate)
     out = predictions(entry, catalog.potential, t0, rate, basin_sample)
     chain = None
     if sample.protocol == "insertion":
         chain = predict_sample(catalog, entry, sample, t0, rate, seed=seed, workers=workers,
-                               runs=RUNS_PER_STEP if assembly_runs is None else assembly_runs)
+                               runs=RUNS if assembly_runs is None else assembly_runs)
         out["assembly"] = chain.probability
     return out, chain

@@ -82,7 +82,7 @@ def test_the_first_step_matches_the_protocol(catalog_12_6):
 def test_bad_input_is_one_line(catalog_12_6):
     with pytest.raises(InputError, match="does not match"):
         predict_insertion(catalog_12_6, (2, 2), InsertionSettings(order="SSSL"))
-    with pytest.raises(InputError, match="runs per step"):
+    with pytest.raises(InputError, match="runs per insertion"):
         predict_insertion(catalog_12_6, (2, 2), InsertionSettings(), runs=0)
     with pytest.raises(InputError, match="no composition"):
         predict_insertion(catalog_12_6, (5, 5), InsertionSettings())
