@@ -27,6 +27,8 @@ for name in lj12-6_jkr lj30-50_jkr; do
     clusters plot catalogs/$name.h5 --kind explain --composition 3S3L --sample protocol1-open-R0.1-T0.2 \
         --out $out/explain_3S3L_${name}.png
 done
+clusters plot catalogs/lj12-6_jkr.h5 --kind explain --composition 3S3L --sample protocol2-R0.1-LLLSSS \
+    --out $out/explain_protocol2_3S3L_lj12-6_jkr.png
 clusters plot catalogs/lj12-6_jkr.h5 --kind thermo --composition 3S3L --out $out/thermo_3S3L_lj12-6_jkr.png
 # the HTML catalogue and its screenshot (needs Debian's chromium)
 clusters html catalogs/lj12-6_jkr.h5 --out build/site
