@@ -1,9 +1,7 @@
 """clusters verify: the shipped catalogues hold, and each kind of tampering is caught and named."""
-import os
 import shutil
 
 import h5py
-import numpy as np
 import pytest
 
 from landscape.analysis.verify import verify_catalog

@@ -11,7 +11,7 @@ from landscape.storage.hdf5 import write_catalog
 from landscape.cli import main
 from landscape.potentials.pair import Potential
 from landscape.settings import ConnectSettings
-from landscape.thermodynamics.harmonic import (anneal, minima_of, occupation, point_group_order, rate_matrix, rates_of)
+from landscape.thermodynamics.harmonic import (anneal, occupation, point_group_order, rate_matrix, rates_of)
 from landscape.transitions.connect import connect
 
 MONO = Potential(12, 6, "uniform", ratio=1.0, cutoff=math.inf)

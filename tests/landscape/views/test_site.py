@@ -9,7 +9,6 @@ import pytest
 
 from landscape.storage.hdf5 import read_catalog
 from landscape.cli import main
-from landscape.views.site import write_site
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 SHIPPED = os.path.join(ROOT, "catalogs", "lj12-6_jkr.h5")
