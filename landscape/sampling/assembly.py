@@ -15,10 +15,13 @@ would reach, is what the next insertion meets; and
 
 where w_s is the chance that the next bubble is of species s (1 or 0 for a fixed order; the
 share of that species among the bubbles still to come for a random one), and T_s(a -> b) is
-estimated by running that one step (dynamics.insertion_steps) `runs` times from state a's
-geometries in the protocol's cell: the pieces placed at rest at random places and angles
-(none touching another; a catalogued cluster at its catalogued geometry, another graph at
-one of the geometries the earlier steps ended with), the bubble inserted, all cooled; then
+estimated by running that one step (dynamics.insertion_steps) from state a's geometries in
+the protocol's cell: a single piece at rest at a random place and angle (a catalogued
+cluster at its catalogued geometry, another graph at one of the geometries earlier steps
+ended with); several pieces where an earlier step left them (one of the whole
+configurations kept for the state: put back at random, separate pieces drift together
+under the attraction and the chain under-counts the runs that end in pieces); the bubble
+inserted, all cooled; then
 the contact graph of the end splits it into pieces, each named by its graph.  After the
 last insertion the whole cell is quenched and classified, as a protocol run is.
 Each (state, species) step has seeds of its own (SeedSequence(seed, spawn_key=state and
@@ -57,7 +60,8 @@ RUNS = 2000                # insertions per insertion step, shared among the sta
 MIN_RUNS = 20              # but at least this many from each state followed, for each species
 BOOTSTRAP = 100            # redraws for the errors
 MIN_SHARE = 1e-3           # states less likely than this are not followed (their share is `pruned`)
-GEOMETRIES = 256           # geometries kept of each piece whose graph the catalogue lacks
+GEOMETRIES = 256           # geometries kept of each piece whose graph the catalogue lacks, and of each
+                           # state of several pieces
 # outcomes besides a state: the keys of a step's counts for the probability lost
 FRAGMENTS, OTHER, NOT_PLACED = "fragmented", "other", "not_placed"
 
@@ -127,15 +131,16 @@ def states_of(xs: np.ndarray, species: np.ndarray, names: dict, potential) -> tu
     else '~' and the first 8 hex digits of the certificate's SHA-1; a lone bubble is '1'.
     Also {piece: geometries (G, 2n_piece), S first} of the pieces named by digest, at most
     GEOMETRIES each, in the order met."""
-    states, kept, memo = [], {}, {}
+    states, kept, memo, scenes = [], {}, {}, {}
     for x in xs:
         positions = x.reshape(-1, 2)
         adjacency = contact_matrix(positions, species, potential)
         labels = _components(adjacency)
-        pieces = []
+        pieces, where = [], []
         for c in range(labels.max() + 1):
             members = np.nonzero(labels == c)[0]
             members = members[np.argsort(species[members], kind="stable")]
+            where.append(members)
             key = (int(np.count_nonzero(species[members] == 0)), int(np.count_nonzero(species[members] == 1)))
             if len(members) == 1:
                 pieces.append((key[0], key[1], "1"))
@@ -150,8 +155,13 @@ def states_of(xs: np.ndarray, species: np.ndarray, names: dict, potential) -> tu
             if piece[2].startswith("~") and len(kept.setdefault(piece, [])) < GEOMETRIES:
                 kept[piece].append(positions[members].ravel())
             pieces.append(piece)
-        states.append(tuple(sorted(pieces)))
-    return states, {piece: np.array(g) for piece, g in kept.items()}
+        order = sorted(range(len(pieces)), key=lambda q: pieces[q])
+        state = tuple(pieces[q] for q in order)
+        states.append(state)
+        if len(state) > 1 and len(scenes.setdefault(state, [])) < GEOMETRIES:
+            scenes[state].append(positions[np.concatenate([where[q] for q in order])].ravel())
+    return states, {**{piece: np.array(g) for piece, g in kept.items()},
+                    **{state: np.array(g) for state, g in scenes.items()}}
 
 
 def _components(adjacency: np.ndarray) -> np.ndarray:
@@ -236,9 +246,15 @@ def _composition_of(state: tuple) -> tuple[int, int]:
 
 
 def _geometry(catalog: Catalog, state: tuple, kept: dict, runs: int):
-    """(x (runs, 2n), species (n,), piece (n,)) of a state's pieces, each in its own frame: a
-    catalogued cluster at its catalogued geometry, a lone bubble at the origin, a graph the
-    catalogue lacks at its kept geometries in turn."""
+    """(x (runs, 2n), species (n,), piece (n,)) of a state's bubbles.  A state of several
+    pieces starts where earlier steps left them: its kept whole configurations in turn, in
+    the cell's coordinates (piece all -1).  A single piece in its own frame: a catalogued
+    cluster at its catalogued geometry, a lone bubble at the origin, a graph the catalogue
+    lacks at its kept geometries in turn."""
+    if len(state) > 1:
+        g = kept[state]
+        species = np.concatenate([species_array(n_s, n_l) for n_s, n_l, _ in state]).astype(np.int64)
+        return np.ascontiguousarray(g[np.arange(runs) % len(g)]), species, -np.ones(len(species), dtype=np.int64)
     xs, species, piece = [], [], []
     for q, (n_s, n_l, name) in enumerate(state):
         if n_s + n_l == 1:

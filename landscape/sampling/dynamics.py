@@ -236,8 +236,9 @@ def insertion_steps(seeds, x0, species, piece, new_species, sigma, eps, r_cut, m
     piece's; one
     bubble of species new_species inserted at a random non-overlapping position with kinetic
     energy t0 in a random direction; all cooled from t0 to 0 at `rate`, as every insertion of
-    insertion_runs.  Returns x (M, 2(n+1)), the new bubble last, and ok (M,) (False: no
-    placement was found in 10,000 tries)."""
+    insertion_runs.  piece all -1: the bubbles are not placed but start where x0 has them, in
+    the cell's coordinates.  Returns x (M, 2(n+1)), the new bubble last, and ok (M,) (False:
+    no placement was found in 10,000 tries)."""
     M = seeds.shape[0]
     a = species.shape[0] + 1
     Q = 0
@@ -253,6 +254,8 @@ def insertion_steps(seeds, x0, species, piece, new_species, sigma, eps, r_cut, m
     for k in range(M):
         np.random.seed(seeds[k])
         x[:] = 0.0
+        if a > 1 and piece[0] < 0:          # the bubbles stay where x0 has them (cell coordinates)
+            x[:2 * (a - 1)] = x0[k]
         for q in range(Q):
             cx, cy, count = 0.0, 0.0, 0
             for i in range(a - 1):
