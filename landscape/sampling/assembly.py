@@ -165,22 +165,9 @@ def states_of(xs: np.ndarray, species: np.ndarray, names: dict, potential) -> tu
 
 
 def _components(adjacency: np.ndarray) -> np.ndarray:
-    """Connected-component label of every bubble, shape (N,), 0, 1, ... in order of first bubble."""
-    N = adjacency.shape[0]
-    labels = -np.ones(N, dtype=np.int64)
-    c = 0
-    for start in range(N):
-        if labels[start] >= 0:
-            continue
-        stack, labels[start] = [start], c
-        while stack:
-            i = stack.pop()
-            for j in np.nonzero(adjacency[i])[0]:
-                if labels[j] < 0:
-                    labels[j] = c
-                    stack.append(j)
-        c += 1
-    return labels
+    """Connected-component label of every bubble, shape (N,)."""
+    from scipy.sparse.csgraph import connected_components
+    return connected_components(adjacency, directed=False)[1]
 
 
 @dataclass
@@ -357,7 +344,7 @@ def predict_insertion(catalog: Catalog, composition: tuple[int, int], settings: 
                 have = kept.get(piece_key, np.zeros((0, g.shape[1])))
                 kept[piece_key] = np.concatenate([have, g])[:GEOMETRIES]
         levels.append(steps)
-        level = _propagate(first, levels, lambda st: st.counts)[0]
+        level = _propagate(level, [steps], lambda st: st.counts)[0]     # one insertion on from here
     final, last, lost = _propagate(first, levels, lambda st: st.counts)
     K = len(catalog.entries[composition].clusters)
     P = np.array([final.get(j + 1, 0.0) for j in range(K)])
