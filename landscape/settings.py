@@ -252,6 +252,36 @@ class SurveySettings(_Settings):
 PACKING_RANGE = (0.0, 0.89)   # above ~0.9 random non-overlapping placement fails
 
 
+# the largest N whose contact graphs `clusters certify` enumerates (enumerate.contact_graphs)
+CERTIFY_NMAX = 8
+
+
+@dataclass(frozen=True)
+class CertifySettings(_Settings):
+    """`clusters certify`: every candidate contact graph (enumerate.contact_graphs) drawn from
+    `embeddings` random starts (half built bubble by bubble along the graph, half uniform in a
+    disc of radius 0.6 sqrt(N) sigma_LL, enumerate.certify; seeds from `seed`, the composition and the candidate's place in label order), each start fitted to
+    the graph (landscape.optimisation.embed: contacts at r_m, non-contacts at least `apart`
+    times the contact distance r_infl; at most `embed_iterations` steps), then relaxed with
+    the catalogue's minimiser and classified.  `block` candidates make one task of the
+    parallel seam.  nmax: the largest N enumerated when no size is named."""
+
+    embeddings: int = 16
+    seed: int = 0
+    apart: float = 1.05
+    embed_iterations: int = 3000
+    block: int = 250
+    nmax: int = 7
+
+    def __post_init__(self):
+        _number("certify", "embeddings", self.embeddings, 1, 10_000, integer=True)
+        check_seed(self.seed)
+        _number("certify", "apart", self.apart, 1.0, 2.0)
+        _number("certify", "embed_iterations", self.embed_iterations, 1, 10**7, integer=True)
+        _number("certify", "block", self.block, 1, 10**6, integer=True)
+        _number("certify", "nmax", self.nmax, 1, CERTIFY_NMAX, integer=True)
+
+
 @dataclass(frozen=True)
 class QuenchSettings(_Settings):
     """Uniform random starts in a square box at area fraction `packing`, then the minimisation."""

@@ -27,6 +27,7 @@ COMMANDS = {
     "counts": ("counts", "table of cluster counts per N and composition"),
     "query": ("query", "one row per cluster (table, JSON or CSV)"),
     "complete": ("complete", "completeness check (basin hopping, random quenches, the neighbourhood survey); adds what growth missed"),
+    "certify": ("certify", "completeness from the graph side: every candidate contact graph realised and looked up (N <= 8)"),
     "sample": ("sample", "cluster probabilities from a sampling protocol, stored as a named sample"),
     "fit-orders": ("fit_orders", "weights of insertion orders that best reproduce a target"),
     "plot": ("plot", "figures: gallery, potential, counts, energy-probability, probabilities, disconnectivity, thermo, explain, saturation"),
@@ -101,7 +102,7 @@ def build_parser(commands=None) -> Parser:
 
 _announcing = {"registered": False, "active": False, "said": False}
 # the commands whose first run on a machine compiles the kernels (light ones never import numba)
-_COMPILING = {"build", "complete", "connect", "sample", "identify", "gap", "verify", "rates", "sweep"}
+_COMPILING = {"build", "complete", "certify", "connect", "sample", "identify", "gap", "verify", "rates", "sweep"}
 
 
 def _announce_compiling() -> None:

@@ -11,7 +11,8 @@ def add_arguments(p):
                    help="also the evidence of the strongest completeness check stored with each composition (the most "
                         "trials, the latest among equals) "
                         "(the table 'clusters complete' prints when it runs; checks stored before saturation "
-                        "curves existed are named, not tabulated)")
+                        "curves existed are named, not tabulated), and the graph-side certificate of each "
+                        "composition 'clusters certify' has run on")
 
 
 def run(args) -> int:
@@ -33,10 +34,16 @@ def run(args) -> int:
         if not checked:
             print("\n# no completeness check with saturation curves stored; run 'clusters complete' "
                   "(or a build with --complete)")
-            return 0
-        print(f"\n# the strongest completeness check of each of {len(checked)} compositions (most trials) "
-              "(columns as 'clusters complete' prints them: minima = catalogued minima before that check; "
-              "*_last_new = the trial of each search's last first reach of a minimum, basin hopping's a step "
-              "within a chain; *_tail = minima first reached in the last fifth of the trials)")
-        print(format_table(REPORT_HEADERS, report_rows([e for e, _ in checked], [r for _, r in checked])))
+        else:
+            print(f"\n# the strongest completeness check of each of {len(checked)} compositions (most trials) "
+                  "(columns as 'clusters complete' prints them: minima = catalogued minima before that check; "
+                  "*_last_new = the trial of each search's last first reach of a minimum, basin hopping's a step "
+                  "within a chain; *_tail = minima first reached in the last fifth of the trials)")
+            print(format_table(REPORT_HEADERS, report_rows([e for e, _ in checked], [r for _, r in checked])))
+        certified = [e for e in entries if e.graph_certificate]
+        if certified:
+            from landscape.cli.certify import HEADERS, certificate_rows
+            print(f"\n# the graph-side certificate of {len(certified)} compositions ('clusters certify'; columns as "
+                  "it prints them)")
+            print(format_table(HEADERS, certificate_rows(certified, [e.graph_certificate for e in certified])))
     return 0

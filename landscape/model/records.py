@@ -223,6 +223,7 @@ class CompositionEntry:
     stats: dict = field(default_factory=empty_stats)
     completeness: dict = field(default_factory=dict)   # the strongest completeness check so far
     completeness_history: list = field(default_factory=list)   # every check, oldest first
+    graph_certificate: dict = field(default_factory=dict)   # the latest `clusters certify` record
     samples: dict = field(default_factory=dict)        # name -> Sample
     transition_states: list = field(default_factory=list)   # landscape.transitions.search.TransitionState
     connect: dict = field(default_factory=dict)        # settings and statistics of the TS search
@@ -350,9 +351,9 @@ def add_minima(catalog: Catalog, key: tuple[int, int], new: list[Cluster]) -> di
     return mapping
 
 
-# count_rows' last five columns: (column, the Cluster.found_by it counts), for what growth did not find
+# count_rows' last six columns: (column, the Cluster.found_by it counts), for what growth did not find
 FOUND_BY = (("by_bh", "basin_hopping"), ("by_q", "quench"), ("by_nb", "neighbourhood"),
-            ("by_ts", "transition_search"), ("identified", "identify"))
+            ("by_ts", "transition_search"), ("by_graphs", "graphs"), ("identified", "identify"))
 
 
 def count_rows(catalog: Catalog) -> tuple[list[str], list[list]]:

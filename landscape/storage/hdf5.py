@@ -19,6 +19,7 @@ Layout (docs/file-format.md):
                          count, probability, stderr (K,), unknown_positions (U,N,2),
                          unknown_certificates (U,)
       attrs complete_*   results of the completeness check (complete_history: all)
+      attrs graph_certificate  the latest `clusters certify` record (JSON)
       transition_states/ attrs connect_* (search settings and statistics); datasets positions
                          (T,N,2), species, energy, hessian_eigenvalues (T,2N), negative_eigenvalue,
                          gradient_max, certificate, end0_/end1_ kind, index, variant, energy,
@@ -261,6 +262,8 @@ def _write_entry(f: h5py.File, entry: CompositionEntry) -> None:
     g.attrs.update({f"complete_{k}": v for k, v in entry.completeness.items()})
     if entry.completeness_history:
         g.attrs["complete_history"] = json.dumps(entry.completeness_history, sort_keys=True)
+    if entry.graph_certificate:
+        g.attrs["graph_certificate"] = json.dumps(entry.graph_certificate, sort_keys=True)
     _write_minima(g, entry.clusters, entry.n)
     _write_minima(g.create_group("variants"), entry.variants, entry.n)
     if entry.connect:
@@ -413,6 +416,8 @@ def _read_entry(path: str, level_name: str, name: str, g) -> CompositionEntry:
                               if k.startswith("complete_") and k != "complete_history"}
         if "complete_history" in attrs:
             entry.completeness_history = json.loads(_text(attrs["complete_history"]))
+        if "graph_certificate" in attrs:
+            entry.graph_certificate = json.loads(_text(attrs["graph_certificate"]))
         if "transition_states" in g:
             try:
                 entry.transition_states, entry.connect = _read_transition_states(g["transition_states"], entry)

@@ -197,6 +197,26 @@ def merge_completeness(path: str, results: list):
     return merge
 
 
+def merge_certificate(path: str, results: list):
+    """A merge adding graph-side certificates (enumerate.certify.CompositionCertificate): each
+    result's new minima not in the file by then (the same-minimum rule) are added, and its
+    record becomes the composition's graph_certificate.  merge.added lists the (key, minimum)
+    pairs the last call really added."""
+    def merge(current):
+        merge.added = []
+        for r in results:
+            entry = _entry(current, path, r.key)
+            index = MinimaIndex.of(entry.all_minima(), current.settings)
+            fresh = [m for m in r.new_minima if index.add(m)[1]]
+            if fresh:
+                add_minima(current, r.key, fresh)
+                merge.added += [(r.key, m) for m in fresh]
+            entry.graph_certificate = dict(r.record, new_minima=len(fresh))
+        return current
+    merge.added = []
+    return merge
+
+
 def merge_minima(path: str, found: list):
     """A merge adding minima found outside any search (`clusters identify --add`): found is a
     list of (key, Cluster).  Those the file holds by then (the same-minimum rule) are skipped;

@@ -26,7 +26,7 @@ def counts_rows(text):
     rows = {}
     for line in text.splitlines():
         parts = line.split()
-        if len(parts) == 13 and parts[0].isdigit():
+        if len(parts) == 14 and parts[0].isdigit():
             rows[parts[1]] = [int(v) for v in parts[2:]]
     return rows
 
@@ -154,6 +154,9 @@ BAD = [
     (["query", SHIPPED_12_6, "--composition", "33"], "malformed composition"),
     (["query", SHIPPED_12_6, "--class", "wobbly"], "--class"),
     (["counts", "/nonexistent/file.h5"], "no such catalogue"),
+    (["certify", SHIPPED_12_6, "--n", "9"], "N <= 8"),
+    (["certify", SHIPPED_12_6, "--embeddings", "0"], "embeddings"),
+    (["certify", SHIPPED_12_6, "--seed", "-1"], "seed"),
     (["frobnicate"], "invalid choice"),
 ]
 
@@ -413,3 +416,21 @@ def test_explain_predicts_a_protocol2_sample_by_the_assembly_chain(capsys, tmp_p
     assert code == 0 and png.read_bytes()[:4] == b"\x89PNG", err
     code, _, err = run(capsys, "explain", path, "--composition", "2S2L", "--sample", "p2", "--assembly-runs", "0")
     assert code == 2 and "--assembly-runs" in err
+
+
+def test_certify_stores_its_record_and_counts_show_it(capsys, tmp_path):
+    from landscape.storage.hdf5 import read_catalog
+    path = str(tmp_path / "c.h5")
+    assert run(capsys, "build", "--nmax", "5", "--out", path, "--workers", "1", "--quiet")[0] == 0
+    code, out, err = run(capsys, "certify", path, "--n", "5", "--workers", "2", "--quiet", "--embeddings", "8")
+    assert code == 0 and "no minimum outside the catalogue was found" in out, err
+    entries = read_catalog(path).at(5)
+    for e in entries:
+        r = e.graph_certificate
+        assert r["clusters_among_candidates"] == r["clusters"] == len(e.clusters) and r["settings_embeddings"] == 8
+    code, out, _ = run(capsys, "counts", path, "--checks")
+    table = out.split("# the graph-side certificate")[1]
+    rows = {line.split()[1]: line.split() for line in table.splitlines() if line[:1].isdigit()}
+    assert set(rows) == {e.name for e in entries}
+    assert all(int(rows[e.name][12]) == len(e.clusters) for e in entries)
+    assert counts_rows(out)["3S2L"][10] == 0      # by_graphs: nothing added

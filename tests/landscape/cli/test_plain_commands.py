@@ -33,7 +33,7 @@ def test_every_command_with_only_its_required_arguments(capsys, fresh, tmp_path,
         f.writelines(f"{'SL'[s]},{x},{y}\n" for s, (x, y) in zip(cluster.species, cluster.positions))
     works = [
         ["build"],                                   # the README's first command, in an empty folder
-        ["counts", c], ["query", c], ["complete", c],
+        ["counts", c], ["query", c], ["complete", c], ["certify", c],
         ["connect", c],                              # its N = 2 walk once crashed on a fresh catalogue
         ["sample", c, "--protocol", "quench", "--composition", "3S3L"],
         ["thermo", c, "--composition", "3S3L"], ["kinetics", c, "--composition", "3S3L"],

@@ -86,3 +86,25 @@ def test_bad_input_is_one_line(catalog_12_6):
         predict_insertion(catalog_12_6, (2, 2), InsertionSettings(), runs=0)
     with pytest.raises(InputError, match="no composition"):
         predict_insertion(catalog_12_6, (5, 5), InsertionSettings())
+
+
+def test_the_prediction_converges_to_the_protocol_sample_as_both_grow():
+    """2S2L (12,6) in the order LSLS: with 3200 repetitions per insertion and 3200 protocol runs
+    the two agree within their errors, and closer than with 200 of each (two seeds each)."""
+    from enumerate.grow import grow
+    from landscape.potentials.pair import Potential
+    from landscape.sampling.run import run_protocol
+    catalog = grow(Potential(12, 6), nmax=4, workers=1)
+    entry = catalog.entries[(2, 2)]
+    settings = InsertionSettings(order="LSLS")
+    tv = {}
+    for runs in (200, 3200):
+        for seed in (1, 2):
+            a = predict_insertion(catalog, (2, 2), settings, runs=runs, seed=seed, workers=1, bootstrap=50)
+            [sample] = run_protocol(entry, catalog.potential, catalog.settings, "insertion", runs, seed + 10,
+                                    options={"order": "LSLS"}).values()
+            tv[runs, seed] = 0.5 * np.abs(a.probability - sample.probability).sum()
+            if runs == 3200:
+                z = np.abs(a.probability - sample.probability) / np.hypot(a.stderr, sample.stderr)
+                assert (z < 4).all(), (seed, a.probability, sample.probability)
+    assert tv[3200, 1] + tv[3200, 2] < tv[200, 1] + tv[200, 2]
