@@ -1,5 +1,6 @@
-"""clusters explain: each cluster's measured probability beside the equilibrium, basin-volume and
-kinetic predictions (and, for a protocol-2 sample, the assembly chain's), with how well each agrees."""
+"""clusters explain: each cluster's measured probability beside the equilibrium, basin-volume,
+kinetic and basin-then-anneal predictions (and, for a protocol-2 sample, the assembly chain's),
+with how well each agrees."""
 from __future__ import annotations
 
 from landscape.cli._common import add_seed, add_workers, format_table, seed, workers
@@ -41,12 +42,16 @@ def run(args) -> int:
     made_from = [next(iter(chain.through[j]), "-") for j in range(len(entry.clusters))] if chain else None
     barriers = barriers_to_global_minimum(entry)
     names = list(pred)
+    # protocol 1's decomposition: what the collapse into the basins makes, what rearrangement moves
+    moved = pred["basin_anneal"] - pred["basin"] if "basin_anneal" in pred else None
     rows = [[c.index, c.energy_per_bubble, c.contact_class, float(sample.probability[c.index - 1]),
              float(sample.stderr[c.index - 1])] + [float(pred[k][c.index - 1]) for k in names]
+            + ([float(moved[c.index - 1])] if moved is not None else [])
             + [barriers.get(c.index, "apart")] + ([made_from[c.index - 1]] if made_from else []) for c in entry.clusters]
     print(f"# {entry.name} of {args.catalog}: sample '{args.sample}' ({sample.protocol}, {sample.classified} "
           f"classified runs), T0 = {t0:g}, R = {rate:g}")
-    print(format_table(["index", "energy_per_bubble", "class", "measured", "stderr"] + names + ["barrier_to_1"]
+    print(format_table(["index", "energy_per_bubble", "class", "measured", "stderr"] + names
+                       + (["by_rearrangement"] if moved is not None else []) + ["barrier_to_1"]
                        + (["assembled_mostly_from"] if made_from else []), rows))
     if made_from:
         print(f"# assembly: chain of {chain.runs} insertions per step, seed {chain.seed}; fragmented "
@@ -54,6 +59,14 @@ def run(args) -> int:
               f"other {chain.lost['other']:.3f}, not placed {chain.lost['not_placed']:.3f}, pruned "
               f"{chain.lost['pruned']:.3f}; errors of the chain's probabilities up to {chain.stderr.max():.3f}; "
               f"chance alone gives a total variation up to {chain.noise(sample.classified):.3f} (95 %)")
+    if "basin_anneal" in pred and sample.protocol == "cooling":
+        from landscape.thermodynamics.explain import evaporated_share
+        moved = 0.5 * float(abs(pred["basin_anneal"] - pred["basin"]).sum())
+        print(f"# basin_anneal: the gas collapses into the basins of '{args.basin_sample}' (assembly), then "
+              f"rearranges as it cools (it moves {moved:.3f} of the probability); evaporation from those "
+              f"clusters while they cool (HTST, tight transition state) loses "
+              f"{evaporated_share(entry, catalog.potential, t0, rate, basin):.2g} of the runs, against "
+              f"{sample.n_fragmented / max(sample.runs, 1):.3f} of the sample's runs ending in pieces")
     print()
     metrics = [[k, a.total_variation, a.spearman_rho, f"{a.spearman_p:.3g}", f"{a.chi2_p:.3g}", a.bins]
                for k, a in ((k, agreement(sample, pred[k])) for k in names)]

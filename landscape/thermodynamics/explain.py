@@ -7,7 +7,12 @@ fourth, assembly (landscape.sampling.assembly), for a protocol-2 (insertion) sam
                (each cluster's share of the starts that drain into it);
   kinetic      the master equation on the transition-state network, cooled from T0 to 0 at R,
                started from the equilibrium at T0 (no escape to fragments: the measured
-               probabilities are those of the runs that stayed whole).
+               probabilities are those of the runs that stayed whole);
+  basin_anneal protocol 1 as it runs: the gas collapses into the basins a random start drains
+               into (the basin probabilities, assembly), then the clusters rearrange over the
+               network's barriers as they cool from T0 at R (the same master equation started
+               from the basins, rearrangement).  basin_anneal - basin is what rearrangement
+               moves.
 Agreement with the measured probabilities: total-variation distance (1/2 sum |p - q|),
 Spearman's rank correlation, and a chi-square goodness-of-fit p-value over the clusters with
 at least 5 expected runs.
@@ -64,7 +69,18 @@ def predictions(entry: CompositionEntry, potential, t0: float, rate: float,
     if basin_sample is not None:
         out["basin"] = basin_sample.probability.copy()
     out["kinetic"] = anneal(entry, potential, t0, rate)
+    if basin_sample is not None:
+        out["basin_anneal"] = anneal(entry, potential, t0, rate, start="basin", basin=basin_sample.probability)
     return out
+
+
+def evaporated_share(entry: CompositionEntry, potential, t0: float, rate: float, basin_sample: Sample) -> float:
+    """The share of runs that basin_anneal's clusters lose to evaporation while they cool
+    (landscape.thermodynamics.harmonic.evaporation: HTST over the least bound bubble's binding
+    energy, tight transition state), to hold against a sample's fragmented share."""
+    from landscape.thermodynamics.harmonic import anneal_open
+    return 1.0 - anneal_open(entry, potential, t0, rate, start="basin", basin=basin_sample.probability,
+                             evaporate=True).whole
 
 
 def sample_predictions(catalog, entry: CompositionEntry, sample: Sample, t0: float | None = None,

@@ -157,14 +157,47 @@ def rate_matrix(minima: list, rates: list, T: float) -> np.ndarray:
     return K
 
 
-def anneal(entry: CompositionEntry, potential, t0: float, rate: float, start: str = "equilibrium",
-           zero_tol: float = 1e-8, steps: int = 400, basin: np.ndarray | None = None) -> np.ndarray:
+def evaporation(entry: CompositionEntry, potential) -> tuple[np.ndarray, np.ndarray]:
+    """(barrier, frequency), each shape (M,) over entry.all_minima(): the energy to take the
+    least bound bubble of each minimum to infinity with the others left in place (its pair
+    energies summed: an upper bound on the relaxed dissociation energy, eps_LL), and the
+    attempt frequency sqrt(V''(r_m) / mu) / 2 pi of its closest pair (mu = 1/2, the reduced
+    mass).  The rate nu exp(-barrier / T) is HTST with a tight transition state: the free
+    bubble's extra entropy is left out (entropic factor 1, so a lower bound on the rate)."""
+    from landscape.identity.contacts import distances
+    barrier, frequency = [], []
+    for c in entry.all_minima():
+        r = distances(c.positions)
+        sp = c.species
+        binding = [(-float(sum(potential.pair_energy(r[b, j], sp[b], sp[j]) for j in range(c.n) if j != b)), b)
+                   for b in range(c.n)]
+        e, b = min(binding)
+        others = [j for j in range(c.n) if j != b]
+        j = others[int(np.argmin(r[b, others]))]
+        stiffness = potential.eps[sp[b], sp[j]] * potential.m * potential.n / potential.r_min[sp[b], sp[j]] ** 2
+        barrier.append(e)
+        frequency.append(np.sqrt(stiffness / 0.5) / (2.0 * np.pi))
+    return np.array(barrier), np.array(frequency)
+
+
+@dataclass
+class Annealed:
+    """The master equation's result: cluster probabilities (K,) of the runs still whole at T = 0,
+    and the share of the start still whole (1 without evaporation)."""
+
+    probability: np.ndarray
+    whole: float
+
+
+def anneal_open(entry: CompositionEntry, potential, t0: float, rate: float, start: str = "equilibrium",
+                zero_tol: float = 1e-8, steps: int = 400, basin: np.ndarray | None = None,
+                evaporate: bool = False) -> Annealed:
     """The master equation over the composition's minima, integrated while T falls linearly from
     t0 to 0 at `rate` (T(t) = t0 - rate t), from the harmonic equilibrium at t0 (or, with start =
     'basin', from the cluster probabilities `basin`, spread over each cluster's minima by their
-    equilibrium weights).  Returns the final cluster probabilities, shape (K,).  Each of `steps`
-    temperature intervals is one matrix exponential at its mid temperature; escape to fragments
-    is not in the network."""
+    equilibrium weights).  With evaporate, each minimum also loses probability to fragments at
+    the rate of `evaporation`.  Each of `steps` temperature intervals is one matrix
+    exponential at its mid temperature."""
     from scipy.linalg import expm
 
     minima, rates = rates_of(entry, potential, zero_tol)
@@ -181,20 +214,31 @@ def anneal(entry: CompositionEntry, potential, t0: float, rate: float, start: st
             weights[k] = basin[m.index - 1] * p[k] / totals[m.index - 1]
         p = weights
     p = p / p.sum()
+    barrier, frequency = evaporation(entry, potential) if evaporate else (None, None)
+    whole = 1.0
     edges = np.linspace(t0, 0.0, steps + 1)
     dt = (t0 / steps) / rate
     for hi, lo in zip(edges, edges[1:]):
         T = 0.5 * (hi + lo)
         K = rate_matrix(minima, rates, T)
+        if evaporate:
+            K = K - np.diag(frequency * np.exp(-barrier / T))
         if np.max(np.abs(K)) * dt < 1e-14:
             break                                   # frozen: nothing moves any more
-        p = expm(K * dt) @ p
-        p = np.clip(p, 0.0, None)
+        p = np.clip(expm(K * dt) @ p, 0.0, None)
+        whole *= p.sum()
         p /= p.sum()
     out = np.zeros(len(entry.clusters))
     for k, m in enumerate(minima):
         out[m.index - 1] += p[k]
-    return out
+    return Annealed(out, float(whole))
+
+
+def anneal(entry: CompositionEntry, potential, t0: float, rate: float, start: str = "equilibrium",
+           zero_tol: float = 1e-8, steps: int = 400, basin: np.ndarray | None = None) -> np.ndarray:
+    """anneal_open's cluster probabilities without evaporation, shape (K,): escape to fragments
+    is not in the network."""
+    return anneal_open(entry, potential, t0, rate, start, zero_tol, steps, basin).probability
 
 
 def parse_temperatures(text: str) -> np.ndarray:
