@@ -217,13 +217,15 @@ class Pool:
         if executor is None:
             return
         if cancel:
+            # kill first: a worker that sees the executor's queues close under it (shutdown) can
+            # raise there, and multiprocessing prints "Process ForkProcess-N:" before it dies
             processes = list(getattr(executor, "_processes", {}).values())
-            executor.shutdown(wait=False, cancel_futures=True)
             for p in processes:
                 if p.is_alive():
                     p.kill()
             for p in processes:
                 p.join(timeout=5)
+            executor.shutdown(wait=False, cancel_futures=True)
         else:
             executor.shutdown(wait=True)
 
