@@ -1,8 +1,11 @@
 """clusters certify: completeness from the graph side (every candidate contact graph, realised)."""
 from __future__ import annotations
 
+import os
+
 from landscape.cli._common import (add_quiet, add_seed, add_selection, add_workers, format_table, progress_bar,
                                    seed, workers)
+from landscape.errors import InputError
 from landscape.settings import CertifySettings
 
 
@@ -14,6 +17,10 @@ def add_arguments(p):
                                       f"with N <= {d.nmax}, or of --n)")
     p.add_argument("--embeddings", type=int, default=d.embeddings,
                    help=f"random drawings of each candidate graph (default {d.embeddings})")
+    p.add_argument("--details", default=None,
+                   help="also write one CSV row per candidate graph: composition, label, contacts, rigid, "
+                        "outcome, drawings with the graph, catalogued minima reached with it, the most frequent "
+                        "other minimum reached")
     add_seed(p, d.seed)
     add_workers(p, scheduler=True)
     add_quiet(p)
@@ -46,15 +53,29 @@ LEGEND = ("connected = connected S/L-coloured graphs of the composition (up to i
           "candidate (all, or the pruning is wrong); reached = those reached from their own graph")
 
 
+def write_details(path: str, entries, results) -> None:
+    """One row per candidate graph (enumerate.certify.Realisation), written atomically."""
+    import csv
+    from landscape.storage.atomic import atomic_file
+    with atomic_file(path) as tmp, open(tmp, "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(["composition", "label", "contacts", "rigid", "outcome", "drawn", "reached", "other"])
+        for e, r in zip(entries, results):
+            for g in r.realisations:
+                reached = " ".join(f"{i}" + (f"v{v}" if v else "") for i, v in g.reached)
+                out.writerow([e.name, g.label, g.contacts, int(g.rigid), g.outcome, g.drawn, reached, g.other])
+
+
 def run(args) -> int:
     from enumerate.certify import certify
-    from landscape.errors import InputError
     from landscape.storage.addresses import select_entries
     from landscape.storage.hdf5 import read_catalog
     from landscape.storage.updates import merge_certificate, update_catalog
     from landscape.settings import CERTIFY_NMAX
 
     settings = CertifySettings(embeddings=args.embeddings, seed=seed(args))
+    if args.details and not os.path.isdir(os.path.dirname(os.path.abspath(args.details))):
+        raise InputError(f"--details: no such folder {os.path.dirname(args.details)!r}")
     catalog = read_catalog(args.catalog, lazy=True)
     if args.n is not None and args.n > CERTIFY_NMAX:
         raise InputError(f"--n {args.n}: contact graphs are enumerated for N <= {CERTIFY_NMAX}")
@@ -69,6 +90,8 @@ def run(args) -> int:
     with progress_bar(args, len(entries), "composition", "graph certificate") as tick:
         results = certify(catalog, entries, settings, workers(args),
                           progress=(lambda _: tick(1)) if tick else None)
+    if args.details:
+        write_details(args.details, entries, results)
     merge = merge_certificate(args.catalog, results)
     update_catalog(args.catalog, merge, computed=catalog)
     records = [r.record for r in results]

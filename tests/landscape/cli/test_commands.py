@@ -422,12 +422,18 @@ def test_certify_stores_its_record_and_counts_show_it(capsys, tmp_path):
     from landscape.storage.hdf5 import read_catalog
     path = str(tmp_path / "c.h5")
     assert run(capsys, "build", "--nmax", "5", "--out", path, "--workers", "1", "--quiet")[0] == 0
-    code, out, err = run(capsys, "certify", path, "--n", "5", "--workers", "2", "--quiet", "--embeddings", "8")
+    details = tmp_path / "graphs.csv"
+    code, out, err = run(capsys, "certify", path, "--n", "5", "--workers", "2", "--quiet", "--embeddings", "8",
+                         "--details", str(details))
     assert code == 0 and "no minimum outside the catalogue was found" in out, err
     entries = read_catalog(path).at(5)
     for e in entries:
         r = e.graph_certificate
         assert r["clusters_among_candidates"] == r["clusters"] == len(e.clusters) and r["settings_embeddings"] == 8
+    rows = details.read_text().splitlines()[1:]
+    assert len(rows) == sum(e.graph_certificate["graphs_planar"] for e in entries)
+    assert sum(row.split(",")[4] == "catalogued" for row in rows) == sum(e.graph_certificate["outcome_catalogued"]
+                                                                         for e in entries)
     code, out, _ = run(capsys, "counts", path, "--checks")
     table = out.split("# the graph-side certificate")[1]
     rows = {line.split()[1]: line.split() for line in table.splitlines() if line[:1].isdigit()}
