@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from enumerate.contact_graphs import CandidateSet, Candidate, DistanceBounds, candidate_sets
+from landscape.identity.contacts import contact_matrices
 from landscape.identity.minima_index import MinimaIndex
 from landscape.model.records import Catalog, CompositionEntry
 from landscape.optimisation.classify import KNOWN, NEW, Classifier
@@ -77,17 +78,16 @@ def _disc_starts(rng: np.random.Generator, k: int, n: int) -> np.ndarray:
     return np.stack([radius * np.cos(angle), radius * np.sin(angle)], axis=-1).reshape(k, 2 * n)
 
 
-def _drawn(xs: np.ndarray, adjacency: np.ndarray, species: np.ndarray, bounds: DistanceBounds) -> np.ndarray:
+def _drawn(xs: np.ndarray, adjacency: np.ndarray, species: np.ndarray, bounds: DistanceBounds,
+           potential) -> np.ndarray:
     """Which configurations xs (K, 2N) draw the graph: their contact graph is `adjacency` and no
     pair is closer than the closest-approach bound (no equilibrium has such a pair); shape (K,)."""
     p = xs.reshape(xs.shape[0], -1, 2)
     r = np.linalg.norm(p[:, :, None, :] - p[:, None, :, :], axis=-1)
-    pair = (species[:, None], species[None, :])
-    contacts = r < bounds.contact[pair]
     idx = np.arange(species.shape[0])
-    contacts[:, idx, idx] = False
     r[:, idx, idx] = np.inf
-    return (contacts == adjacency[None]).all(axis=(1, 2)) & (r >= bounds.closest[pair][None]).all(axis=(1, 2))
+    close_enough = (r >= bounds.closest[species[:, None], species[None, :]][None]).all(axis=(1, 2))
+    return (contact_matrices(p, species, potential) == adjacency[None]).all(axis=(1, 2)) & close_enough
 
 
 def realise(candidate: Candidate, seed_key: tuple, classifier: Classifier, bounds: DistanceBounds,
@@ -105,7 +105,7 @@ def realise(candidate: Candidate, seed_key: tuple, classifier: Classifier, bound
     apart = np.ascontiguousarray(settings.apart * potential.r_inflection, dtype=np.float64)
     xs, _ = embed_batch(x0s, candidate.adjacency.astype(np.uint8), species, target, apart,
                         settings.embed_iterations)
-    drawn = _drawn(xs, candidate.adjacency, species, bounds)
+    drawn = _drawn(xs, candidate.adjacency, species, bounds, potential)
     result = Realisation(candidate.label, candidate.rigid, candidate.contacts, "not_drawn", int(drawn.sum()))
     if not drawn.any():
         return result

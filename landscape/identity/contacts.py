@@ -28,6 +28,16 @@ def contact_matrix(positions: np.ndarray, species: np.ndarray, potential: Potent
     return adjacency
 
 
+def contact_matrices(positions: np.ndarray, species: np.ndarray, potential: Potential) -> np.ndarray:
+    """contact_matrix of many configurations of one species vector: positions (M, N, 2) ->
+    boolean (M, N, N), zero diagonals."""
+    r = np.linalg.norm(positions[:, :, None, :] - positions[:, None, :, :], axis=-1)
+    adjacency = r < potential.r_inflection[species[:, None], species[None, :]]
+    idx = np.arange(species.shape[0])
+    adjacency[:, idx, idx] = False
+    return adjacency
+
+
 def contact_pairs(adjacency: np.ndarray) -> np.ndarray:
     """(i, j) with i < j, shape (N_c, 2)."""
     i, j = np.nonzero(np.triu(adjacency, 1))

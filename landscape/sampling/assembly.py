@@ -44,7 +44,7 @@ import numpy as np
 from landscape.errors import InputError
 import hashlib
 
-from landscape.identity.contacts import contact_matrix
+from landscape.identity.contacts import contact_matrices
 from landscape.identity.labels import certificate
 from landscape.model.composition import composition_name, species_array
 from landscape.model.records import Catalog
@@ -130,44 +130,59 @@ def states_of(xs: np.ndarray, species: np.ndarray, names: dict, potential) -> tu
     index where the piece's graph is that of one (names: composition -> {certificate: index}),
     else '~' and the first 8 hex digits of the certificate's SHA-1; a lone bubble is '1'.
     Also {piece: geometries (G, 2n_piece), S first} of the pieces named by digest, at most
-    GEOMETRIES each, in the order met."""
-    states, kept, memo, scenes = [], {}, {}, {}
-    for x in xs:
-        positions = x.reshape(-1, 2)
-        adjacency = contact_matrix(positions, species, potential)
-        labels = _components(adjacency)
-        pieces, where = [], []
-        for c in range(labels.max() + 1):
-            members = np.nonzero(labels == c)[0]
-            members = members[np.argsort(species[members], kind="stable")]
-            where.append(members)
-            key = (int(np.count_nonzero(species[members] == 0)), int(np.count_nonzero(species[members] == 1)))
-            if len(members) == 1:
-                pieces.append((key[0], key[1], "1"))
-                continue
-            sub = adjacency[np.ix_(members, members)]
-            memo_key = (sub.tobytes(), species[members].tobytes())
-            if memo_key not in memo:
-                cert = certificate(sub, species[members])
-                index = names.get(key, {}).get(cert)
-                memo[memo_key] = str(index) if index is not None else "~" + hashlib.sha1(cert.encode()).hexdigest()[:8]
-            piece = (key[0], key[1], memo[memo_key])
+    GEOMETRIES each, in the order met.  The contacts and pieces of the whole block are found
+    at once, and each distinct contact matrix is named once."""
+    kept, memo, scenes, seen = {}, {}, {}, {}
+    positions = xs.reshape(xs.shape[0], -1, 2)
+    adjacency = contact_matrices(positions, species, potential)
+    labels = _component_labels(adjacency)
+    states = []
+    for m in range(xs.shape[0]):
+        graph = adjacency[m].tobytes()
+        if graph not in seen:
+            pieces, where = [], []
+            for c in np.unique(labels[m]):
+                members = np.nonzero(labels[m] == c)[0]
+                members = members[np.argsort(species[members], kind="stable")]
+                where.append(members)
+                key = (int(np.count_nonzero(species[members] == 0)), int(np.count_nonzero(species[members] == 1)))
+                if len(members) == 1:
+                    pieces.append((key[0], key[1], "1"))
+                    continue
+                sub = adjacency[m][np.ix_(members, members)]
+                memo_key = (sub.tobytes(), species[members].tobytes())
+                if memo_key not in memo:
+                    cert = certificate(sub, species[members])
+                    index = names.get(key, {}).get(cert)
+                    memo[memo_key] = str(index) if index is not None else "~" + hashlib.sha1(cert.encode()).hexdigest()[:8]
+                pieces.append((key[0], key[1], memo[memo_key]))
+            order = sorted(range(len(pieces)), key=lambda q: pieces[q])
+            seen[graph] = (pieces, where, order)
+        pieces, where, order = seen[graph]
+        for piece, members in zip(pieces, where):
             if piece[2].startswith("~") and len(kept.setdefault(piece, [])) < GEOMETRIES:
-                kept[piece].append(positions[members].ravel())
-            pieces.append(piece)
-        order = sorted(range(len(pieces)), key=lambda q: pieces[q])
+                kept[piece].append(positions[m][members].ravel())
         state = tuple(pieces[q] for q in order)
         states.append(state)
         if len(state) > 1 and len(scenes.setdefault(state, [])) < GEOMETRIES:
-            scenes[state].append(positions[np.concatenate([where[q] for q in order])].ravel())
+            scenes[state].append(positions[m][np.concatenate([where[q] for q in order])].ravel())
     return states, {**{piece: np.array(g) for piece, g in kept.items()},
                     **{state: np.array(g) for state, g in scenes.items()}}
 
 
-def _components(adjacency: np.ndarray) -> np.ndarray:
-    """Connected-component label of every bubble, shape (N,)."""
-    from scipy.sparse.csgraph import connected_components
-    return connected_components(adjacency, directed=False)[1]
+def _component_labels(adjacency: np.ndarray) -> np.ndarray:
+    """The piece of every bubble of every configuration, shape (M, n): the smallest bubble index
+    in its connected piece (each bubble takes the smallest label among its contacts until
+    nothing changes; n rounds at most)."""
+    M, n, _ = adjacency.shape
+    reach = adjacency | np.eye(n, dtype=bool)
+    labels = np.broadcast_to(np.arange(n), (M, n)).copy()
+    for _ in range(n):
+        new = np.where(reach, labels[:, None, :], n).min(axis=2)
+        if np.array_equal(new, labels):
+            break
+        labels = new
+    return labels
 
 
 @dataclass
