@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Rebuild every shipped catalogue exactly as shipped: growth, the basin-hopping
 # completeness check, the sizes past seven, the 3S3L samples of (12,6) and (30,50) JKR, and
-# the transition states.
-# Run from the repository root:  bash catalogs/make.sh   (about 50 minutes on 2 cores)
+# the transition states, then the graph-side certificate.
+# Run from the repository root:  bash catalogs/make.sh   (about 2 hours on 2 cores)
 set -euo pipefail
 for spec in "12,6 jkr" "15,8 jkr" "20,10 jkr" "30,50 jkr" "12,6 cubic" "12,6 uniform"; do
     set -- $spec
@@ -83,4 +83,12 @@ done
 # every file re-checked from its own positions, descents from every transition state included
 for name in lj12-6_jkr lj15-8_jkr lj20-10_jkr lj30-50_jkr lj12-6_cubic lj12-6_uniform; do
     clusters verify "catalogs/$name.h5" --deep --quiet
+done
+# the graph-side certificate (docs/certify.md): every composition N <= 7 of every file, and N = 8
+# of (12,6) and (30,50) JKR (about 25 minutes each)
+for name in lj12-6_jkr lj30-50_jkr lj15-8_jkr lj20-10_jkr lj12-6_cubic lj12-6_uniform; do
+    clusters certify "catalogs/$name.h5" --quiet
+done
+for name in lj12-6_jkr lj30-50_jkr; do
+    clusters certify "catalogs/$name.h5" --n 8 --quiet
 done

@@ -23,6 +23,7 @@ import itertools
 import multiprocessing
 import os
 import signal
+import threading
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from typing import Callable, Iterable, Iterator, Sequence
@@ -217,15 +218,25 @@ class Pool:
         if executor is None:
             return
         if cancel:
-            # kill first: a worker that sees the executor's queues close under it (shutdown) can
-            # raise there, and multiprocessing prints "Process ForkProcess-N:" before it dies
-            processes = list(getattr(executor, "_processes", {}).values())
-            for p in processes:
-                if p.is_alive():
-                    p.kill()
-            for p in processes:
-                p.join(timeout=5)
-            executor.shutdown(wait=False, cancel_futures=True)
+            # Kill first: a worker that sees the executor's queues close under it (shutdown) can
+            # raise there, and multiprocessing prints "Process ForkProcess-N:" as it dies.  The
+            # executor's manager thread then finds its workers gone and may raise in turn: what it
+            # says is about the workers this close kills, so it is not printed.
+            manager = getattr(executor, "_executor_manager_thread", None)
+            previous = threading.excepthook
+            threading.excepthook = lambda args: None if args.thread is manager else previous(args)
+            try:
+                processes = list(getattr(executor, "_processes", {}).values())
+                for p in processes:
+                    if p.is_alive():
+                        p.kill()
+                for p in processes:
+                    p.join(timeout=5)
+                executor.shutdown(wait=False, cancel_futures=True)
+                if manager is not None:
+                    manager.join(timeout=5)
+            finally:
+                threading.excepthook = previous
         else:
             executor.shutdown(wait=True)
 
