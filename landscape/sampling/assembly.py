@@ -280,6 +280,27 @@ def certificate_names(catalog: Catalog, composition: tuple[int, int]) -> dict:
             for a in range(n_s + 1) for b in range(n_l + 1) if a + b >= 2}
 
 
+def _bootstrap(first: dict, levels: list, K: int, redraws: int, rng: np.random.Generator) -> np.ndarray:
+    """The chain's cluster probabilities, shape (redraws, K), with every step's counts redrawn
+    (a multinomial of its runs over its outcomes) `redraws` times, all propagated at once as
+    _propagate propagates the counts themselves."""
+    level = {state: np.full(redraws, p) for state, p in first.items()}
+    for steps in levels:
+        nxt = {}
+        for step in steps:
+            outcomes = list(step.counts)
+            n = np.array([step.counts[o] for o in outcomes], dtype=np.int64)
+            draws = rng.multinomial(n.sum(), n / n.sum(), size=redraws)          # (redraws, outcomes)
+            base = step.weight * level[step.state] / n.sum()
+            for k, outcome in enumerate(outcomes):
+                if outcome not in (FRAGMENTS, OTHER, NOT_PLACED):
+                    nxt[outcome] = nxt.get(outcome, 0.0) + base * draws[:, k]
+        level = nxt
+    q = np.stack([level.get(j + 1, np.zeros(redraws)) for j in range(K)], axis=1) if redraws else np.zeros((0, K))
+    total = q.sum(axis=1, keepdims=True)
+    return np.divide(q, total, out=q.copy(), where=total > 0)
+
+
 def _propagate(first: dict, levels: list, counts_of) -> tuple[dict, dict, dict]:
     """The chain from first {state: chance}; levels [[Step, ...] per insertion]; counts_of(step)
     gives a step's counts (the stored ones, or a bootstrap redraw).  Returns (the last level
@@ -364,16 +385,7 @@ def predict_insertion(catalog: Catalog, composition: tuple[int, int], settings: 
     K = len(catalog.entries[composition].clusters)
     P = np.array([final.get(j + 1, 0.0) for j in range(K)])
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(n_s, n_l, 1 << 20)))
-
-    def redraw(step):
-        names = list(step.counts)
-        n = np.array([step.counts[o] for o in names])
-        return dict(zip(names, rng.multinomial(n.sum(), n / n.sum())))
-    redraws = []
-    for _ in range(bootstrap):
-        again = _propagate(first, levels, redraw)[0]
-        q = np.array([again.get(j + 1, 0.0) for j in range(K)])
-        redraws.append(q / q.sum() if q.sum() > 0 else q)
+    redraws = _bootstrap(first, levels, K, bootstrap, rng)
     stderr = np.std(redraws, axis=0, ddof=1) if bootstrap > 1 else np.zeros(K)
     through = []
     for j in range(K):
@@ -381,7 +393,7 @@ def predict_insertion(catalog: Catalog, composition: tuple[int, int], settings: 
         through.append(dict(sorted(made.items(), key=lambda kv: -kv[1])))
     probability = P / P.sum() if P.sum() > 0 else P
     return Assembly(composition, "random" if order == "RANDOM" else order, runs, seed, probability, stderr,
-                    lost, through, levels, np.array(redraws).reshape(len(redraws), K))
+                    lost, through, levels, redraws)
 
 
 
