@@ -11,7 +11,8 @@ def add_arguments(p):
     p.add_argument("--composition", required=True, help="the composition, e.g. 3S3L")
     p.add_argument("--sample", required=True, help="the measured sample (a cooling or insertion protocol: its T0 and R are used)")
     p.add_argument("--basin-sample", default="quench", help="the random-quench sample for the basin volumes "
-                                                            "(default quench; left out if absent)")
+                                                            "(default: the one named quench, else the largest "
+                                                            "quench-protocol sample; left out if there is none)")
     p.add_argument("--t0", type=float, default=None, help="override the sample's T0")
     p.add_argument("--rate", type=float, default=None, help="override the sample's cooling rate")
     p.add_argument("--assembly-runs", type=int, default=None,
@@ -37,6 +38,10 @@ def run(args) -> int:
     t0, rate = cooling_parameters(sample, args.t0, args.rate)
     CoolingSettings(t0=t0, rate=rate)
     basin = entry.samples.get(args.basin_sample)
+    if basin is None and args.basin_sample == "quench":
+        # no sample named 'quench' (the shipped files' name): the largest random-quench sample
+        quench = [s for s in entry.samples.values() if s.protocol == "quench"]
+        basin = max(quench, key=lambda s: (s.classified, s.name)) if quench else None
     pred, chain = sample_predictions(catalog, entry, sample, t0, rate, basin, args.assembly_runs, seed(args),
                                      workers(args))
     made_from = [next(iter(chain.through[j]), "-") for j in range(len(entry.clusters))] if chain else None
@@ -62,7 +67,7 @@ def run(args) -> int:
     if "basin_anneal" in pred and sample.protocol == "cooling":
         from landscape.thermodynamics.explain import evaporated_share
         moved = 0.5 * float(abs(pred["basin_anneal"] - pred["basin"]).sum())
-        print(f"# basin_anneal: the gas collapses into the basins of '{args.basin_sample}' (assembly), then "
+        print(f"# basin_anneal: the gas collapses into the basins of '{basin.name}' (assembly), then "
               f"rearranges as it cools (it moves {moved:.3f} of the probability); evaporation from those "
               f"clusters while they cool (HTST, tight transition state) loses "
               f"{evaporated_share(entry, catalog.potential, t0, rate, basin):.2g} of the runs, against "

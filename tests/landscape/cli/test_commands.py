@@ -440,3 +440,18 @@ def test_certify_stores_its_record_and_counts_show_it(capsys, tmp_path):
     assert set(rows) == {e.name for e in entries}
     assert all(int(rows[e.name][12]) == len(e.clusters) for e in entries)
     assert counts_rows(out)["3S2L"][10] == 0      # by_graphs: nothing added
+
+
+def test_explain_finds_the_quench_sample_for_the_basins_by_its_protocol(capsys, tmp_path):
+    """Without a sample named 'quench' (the shipped name), explain takes the largest random-quench
+    sample as the basin volumes, and with it basin_anneal."""
+    path = str(tmp_path / "c.h5")
+    assert run(capsys, "build", "--nmax", "4", "--out", path, "--workers", "1", "--quiet")[0] == 0
+    for argv in (["connect", path, "--composition", "2S2L", "--quiet"],
+                 ["sample", path, "--protocol", "quench", "--composition", "2S2L", "--runs", "500", "--quiet"],
+                 ["sample", path, "--protocol", "cooling", "--composition", "2S2L", "--runs", "200", "--name", "c",
+                  "--quiet"]):
+        assert run(capsys, *argv)[0] == 0
+    code, out, err = run(capsys, "explain", path, "--composition", "2S2L", "--sample", "c")
+    assert code == 0, err
+    assert "basins of 'quench-seed0-runs500'" in out and "basin_anneal" in out.split("prediction")[1]
