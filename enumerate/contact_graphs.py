@@ -144,7 +144,7 @@ def _crossing_scores(params: np.ndarray, c_ac: float, c_bd: float, d_sides) -> n
 
 def _sides(q: np.ndarray, c_ac: float, c_bd: float, d_sides) -> np.ndarray:
     """The four sides over their closest-approach bounds, shape (4,), of one (u, t, v, w, phi)."""
-    return np.array([_crossing_sides(q[None, :], c_ac, c_bd, d_sides)[k][0] for k in range(4)])
+    return np.array([side[0] for side in _crossing_sides(q[None, :], c_ac, c_bd, d_sides)])
 
 
 def _crossing_sides(params: np.ndarray, c_ac: float, c_bd: float, d_sides) -> list:
