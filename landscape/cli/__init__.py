@@ -128,8 +128,8 @@ def _announce_compiling() -> None:
             module = getattr(getattr(ev.data.get("dispatcher"), "py_func", None), "__module__", "") or ""
             if module.startswith(("landscape.", "enumerate.")):
                 _announcing["said"] = True
-                print("compiling numba kernels: once per machine (about half a minute), cached for every "
-                      "later run", file=sys.stderr, flush=True)
+                print("compiling numba kernels: once per machine and potential exponents (10-30 s), cached "
+                      "for every later run", file=sys.stderr, flush=True)
 
         def on_end(self, ev):
             pass

@@ -16,6 +16,11 @@ only among bubbles that tie on every criterion (symmetry-equivalent ones), so
 a minimum has few keys, all of which `relabelled_keys` lists; a key missed
 (a rounded sum on a rounding boundary) costs an extra pynauty call, never a
 wrong label.
+
+The helpers are inlined (inline="always") and rows are copied element by element: each
+separately compiled kernel compiles again everything it calls, and a slice assignment
+compiles numba's shape-mismatch error path, so on a first run (an empty numba cache) a
+chain of small kernels costs seconds more than one larger kernel.
 """
 from __future__ import annotations
 
@@ -36,7 +41,7 @@ def pair_distances(x):
     return r
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _insertion_sort(values, start, stop):
     """Sort values[start:stop] in place (ascending, NaN last, as np.sort).  A few dozen numbers at
     most: hand-written, because numba's np.sort and argsort kernels cost seconds of compilation on
@@ -50,7 +55,7 @@ def _insertion_sort(values, start, stop):
         values[j + 1] = v
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def fingerprint_of(r, species):
     """Sorted pair distances per species-pair kind (SS, then SL, then LL), r (N, N) -> (N(N-1)/2,)."""
     N = species.shape[0]
@@ -68,7 +73,7 @@ def fingerprint_of(r, species):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _connected(adjacency):
     N = adjacency.shape[0]
     seen = np.zeros(N, dtype=np.bool_)
@@ -85,7 +90,7 @@ def _connected(adjacency):
     return count == N
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _order_criteria(r, species, r_contact):
     """(adjacency (N, N) uint8, contact numbers (N,), sums of distances rounded to 1e-6 (N,) int64)."""
     N = species.shape[0]
@@ -105,7 +110,7 @@ def _order_criteria(r, species, r_contact):
     return adjacency, degree, rounded
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _key_order(species, degree, rounded):
     """The bubbles in key order: by species, then contact number, then rounded distance sum, ties in
     index order (a stable insertion sort on the three criteria, most significant first)."""
@@ -130,7 +135,7 @@ def _key_order(species, degree, rounded):
     return order
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _key_in_order(adjacency, order):
     N = order.shape[0]
     key = np.empty(N * N, dtype=np.uint8)
@@ -140,7 +145,7 @@ def _key_in_order(adjacency, order):
     return key
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def graph_key(r, species, r_contact):
     """(connected, key (N*N,) uint8, order (N,)) of one configuration: r (N, N) pair distances,
     r_contact (2, 2) contact distances per species pair.  key is the contact matrix in `order`."""
@@ -193,7 +198,9 @@ def relabelled_keys(x, species, r_contact, most):
                 pick = code // radix
                 code %= radix
                 permuted[a + pos] = pool.pop(pick)
-        keys[t] = _key_in_order(adjacency, permuted)
+        key = _key_in_order(adjacency, permuted)
+        for c in range(N * N):         # not keys[t] = key: see block_keys
+            keys[t, c] = key[c]
     return keys
 
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from landscape.potentials.energy import centroid, energy_gradient, energy_gradient_pulled
+from landscape.potentials.energy import centroid, energy_gradient_pulled
 from landscape.potentials.hessian import hessian
 
 CONVERGED, MAX_ITERATIONS, STALLED = 0, 1, 2
@@ -262,7 +262,9 @@ def _projected_newton_step(H, g, x, p, A, rot):
     return True
 
 
-@njit(cache=True)
+# inlined into finish_minimize, as that into its callers: one compiled unit less on a first run
+# (each unit compiles again everything it calls)
+@njit(cache=True, inline="always")
 def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
     """Modified Newton on the exact Hessian: step -sum_k (v_k.g)/|lambda_k| v_k over
     the non-trivial modes (|lambda| > 1e-10 lambda_max; the rigid-body modes are
@@ -279,7 +281,8 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
     p = np.empty(D)
     work = np.empty((D, D))
     rot = np.empty(D)
-    u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+    # the pulled energy without pull: the kernel L-BFGS compiles anyway, not one more
+    u = energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, 0.0, g)
     gmax = max_abs(g)
     it = 0
     status = MAX_ITERATIONS
@@ -315,7 +318,7 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
         for _ in range(40):
             for j in range(D):
                 xn[j] = x[j] + step_length * p[j]
-            un = energy_gradient(xn, species, sigma, eps, r_cut, m, n, gn)
+            un = energy_gradient_pulled(xn, species, sigma, eps, r_cut, m, n, 0.0, gn)
             gnmax = max_abs(gn)
             if not np.isfinite(un):
                 pass
@@ -346,7 +349,7 @@ def minimize(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, new
     return finish_minimize(x, u, gmax, it, status, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def finish_minimize(x, u, gmax, total, status, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
     """`minimize` after its first L-BFGS round, which returned (x, u, gmax, total, status)."""
     coarse = max(gtol, 1e-6)

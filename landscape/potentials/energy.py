@@ -4,7 +4,9 @@ Conventions for every kernel here and in hessian.py / minimize.py:
     x        shape (2N,), float64: (x_0, y_0, x_1, y_1, ...), in sigma_LL
     species  shape (N,), int64: 0 = S, 1 = L
     sigma, eps, r_cut  shape (2, 2): the species-pair tables of Potential.tables()
-    m, n     exponents of V(r) (floats)
+    m, n     exponents of V(r): floats, or exponents.Exponent (as Potential.tables() gives
+             them), which makes them constants of the compiled kernel (one compilation per
+             exponent pair, each as fast as hand-specialised code)
 Pairs at r >= r_cut contribute nothing (truncated, unshifted potential).
 """
 from __future__ import annotations
@@ -74,13 +76,13 @@ def even_halves(m, n):
 @njit(cache=True)
 def energy(x, species, sigma, eps, r_cut, m, n):
     """U(x), a float."""
-    return energy_gradient(x, species, sigma, eps, r_cut, m, n, np.empty(x.shape[0]))
+    return energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, 0.0, np.empty(x.shape[0]))
 
 
 @njit(cache=True, inline="always")
 def _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g):
-    """The pair loop of energy_gradient.  Inlined with literal mh, nh where energy_gradient
-    knows them, so that the compiler unrolls even_powers (the same multiplications, so the
+    """The pair loop of energy_gradient.  With constant mh, nh (exponents as
+    exponents.Exponent) the compiler unrolls even_powers (the same multiplications, so the
     same bits).  sigma^2 and r_cut^2 are squared per pair rather than kept in (2, 2) tables:
     two small arrays allocated per call cost as much as the 28 pairs of N = 8."""
     N = species.shape[0]
@@ -122,27 +124,21 @@ def _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g):
 @njit(cache=True, inline="always")
 def _energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
     """U(x); writes dU/dx into g, shape (2N,).  Works on r^2 only: with even integer
-    exponents the pair loop needs no square root and no general pow().  The shipped
-    potentials' exponents get a loop of their own with the powers unrolled (25 % faster)
-    and A, B computed from literal exponents, which the compiler can fold (otherwise two
-    pow() calls per call)."""
+    exponents the pair loop needs no square root and no general pow().  With m, n passed
+    as exponents.Exponent (Potential.tables() does), they are constants of the compiled
+    kernel: the powers unroll (25 % faster than a loop over the exponent's bits) and A, B
+    fold (otherwise two pow() calls per call)."""
     mh, nh, even = even_halves(m, n)
-    if even and mh == 6 and nh == 3:
-        A, B = lj_coefficients(12.0, 6.0)
-        return _pair_sum(x, species, sigma, eps, r_cut, A, B, 12.0, 6.0, 6, 3, True, g)
-    if even and mh == 10 and nh == 5:
-        A, B = lj_coefficients(20.0, 10.0)
-        return _pair_sum(x, species, sigma, eps, r_cut, A, B, 20.0, 10.0, 10, 5, True, g)
-    if even and mh == 15 and nh == 25:
-        A, B = lj_coefficients(30.0, 50.0)
-        return _pair_sum(x, species, sigma, eps, r_cut, A, B, 30.0, 50.0, 15, 25, True, g)
     A, B = lj_coefficients(m, n)
     return _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g)
 
 
 @njit(cache=True)
 def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
-    """U(x); writes dU/dx into g, shape (2N,) (the pair loop of _energy_gradient)."""
+    """U(x); writes dU/dx into g, shape (2N,) (the pair loop of _energy_gradient, inlined: a
+    numba call costs tens of ns, a third of an N = 6 evaluation).  Kernels that call it once
+    per step rather than in a tight loop take energy_gradient_pulled with pull 0, which
+    L-BFGS compiles anyway."""
     return _energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
 
 
@@ -254,18 +250,8 @@ def energy_gradient_pulled_two(xa, xb, species, sigma, eps, r_cut, m, n, pull, g
     """energy_gradient_pulled of two configurations, xa and xb (2N,), at once: (U_a, U_b),
     gradients into ga, gb; the same bits as two calls, in about 0.6 of their time."""
     mh, nh, even = even_halves(m, n)
-    if even and mh == 6 and nh == 3:
-        A, B = lj_coefficients(12.0, 6.0)
-        ua, ub = _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, 12.0, 6.0, 6, 3, True, ga, gb)
-    elif even and mh == 10 and nh == 5:
-        A, B = lj_coefficients(20.0, 10.0)
-        ua, ub = _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, 20.0, 10.0, 10, 5, True, ga, gb)
-    elif even and mh == 15 and nh == 25:
-        A, B = lj_coefficients(30.0, 50.0)
-        ua, ub = _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, 30.0, 50.0, 15, 25, True, ga, gb)
-    else:
-        A, B = lj_coefficients(m, n)
-        ua, ub = _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, ga, gb)
+    A, B = lj_coefficients(m, n)
+    ua, ub = _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, ga, gb)
     if pull == 0.0:
         return ua, ub
     return _add_pull(xa, pull, ua, ga), _add_pull(xb, pull, ub, gb)
@@ -274,5 +260,5 @@ def energy_gradient_pulled_two(xa, xb, species, sigma, eps, r_cut, m, n, pull, g
 def gradient(x, species, sigma, eps, r_cut, m, n):
     """dU/dx as a new array, shape (2N,)."""
     g = np.empty_like(x)
-    energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+    energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, 0.0, g)
     return g

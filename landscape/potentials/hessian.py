@@ -73,21 +73,11 @@ def _hessian_pairs(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, H):
 
 @njit(cache=True)
 def hessian(x, species, sigma, eps, r_cut, m, n):
-    """d2U/dx dx at x, shape (2N,); returns (2N, 2N).  The shipped potentials' exponents get
-    a loop of their own with literal exponents (as energy._energy_gradient)."""
+    """d2U/dx dx at x, shape (2N,); returns (2N, 2N).  Exponents as exponents.Exponent make
+    m, n constants of the compiled kernel (as in energy._energy_gradient)."""
     N = species.shape[0]
     H = np.zeros((2 * N, 2 * N))
     mh, nh, even = even_halves(m, n)
-    if even and mh == 6 and nh == 3:
-        A, B = lj_coefficients(12.0, 6.0)
-        _hessian_pairs(x, species, sigma, eps, r_cut, A, B, 12.0, 6.0, 6, 3, True, H)
-    elif even and mh == 10 and nh == 5:
-        A, B = lj_coefficients(20.0, 10.0)
-        _hessian_pairs(x, species, sigma, eps, r_cut, A, B, 20.0, 10.0, 10, 5, True, H)
-    elif even and mh == 15 and nh == 25:
-        A, B = lj_coefficients(30.0, 50.0)
-        _hessian_pairs(x, species, sigma, eps, r_cut, A, B, 30.0, 50.0, 15, 25, True, H)
-    else:
-        A, B = lj_coefficients(m, n)
-        _hessian_pairs(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, H)
+    A, B = lj_coefficients(m, n)
+    _hessian_pairs(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, H)
     return H

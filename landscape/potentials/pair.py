@@ -129,15 +129,17 @@ class Potential:
         return np.where(r < self.r_cut[a, b], v, 0.0)
 
     def tables(self):
-        """Arrays the numba kernels take: sigma, eps, r_cut (each (2, 2)) and m, n.
+        """Arrays the numba kernels take: sigma, eps, r_cut (each (2, 2)) and m, n (as
+        exponents.Exponent: each exponent pair compiles kernels of its own, with m, n constants).
         Computed once per Potential (the species tables are cached: read them, do not write)."""
         return self._tables
 
     @functools.cached_property
     def _tables(self):
+        from landscape.potentials.exponents import Exponent     # imports numba: only where kernels run
         rc = self.r_cut if math.isfinite(self.cutoff) else np.full((2, 2), np.inf)
         return (np.ascontiguousarray(self.sigma), np.ascontiguousarray(self.eps),
-                np.ascontiguousarray(rc), float(self.m), float(self.n))
+                np.ascontiguousarray(rc), Exponent(self.m), Exponent(self.n))
 
     def name(self) -> str:
         """Catalogue file stem, e.g. lj12-6_jkr, lj30-50_jkr_r1.2."""

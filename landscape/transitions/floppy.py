@@ -43,6 +43,15 @@ def rigidity_matrix(x, pairs):
     return R
 
 
+@njit(cache=True, inline="always")
+def _copy_rows(out, first, rows):
+    """out[first:first + len(rows)] = rows, element by element: a slice assignment compiles
+    numba's shape-mismatch error path (seconds on a first run)."""
+    for r in range(rows.shape[0]):
+        for c in range(rows.shape[1]):
+            out[first + r, c] = rows[r, c]
+
+
 @njit(cache=True)
 def floppy_modes(x, pairs):
     """Orthonormal rows spanning the motions that keep every pair's length to first order and
@@ -50,8 +59,8 @@ def floppy_modes(x, pairs):
     D = x.shape[0]
     C = pairs.shape[0]
     M = np.zeros((C + 3, D))
-    M[:C] = rigidity_matrix(x, pairs)
-    M[C:] = rigid_modes(x)
+    _copy_rows(M, 0, rigidity_matrix(x, pairs))
+    _copy_rows(M, C, rigid_modes(x))
     _, sv, Vt = np.linalg.svd(M)
     tol = 1e-8 * sv[0]
     rank = 0
@@ -79,7 +88,8 @@ def floppy_walk(x0, species, contact, overlap, i, j, pairs, step, max_steps):
     D = x0.shape[0]
     N = D // 2
     path = np.empty((max_steps + 1, D))
-    path[0] = x0
+    for c in range(D):
+        path[0, c] = x0[c]
     x = x0.copy()
     target = _squared_lengths(x, pairs)
     kept = np.zeros((N, N), dtype=np.bool_)
@@ -111,7 +121,8 @@ def floppy_walk(x0, species, contact, overlap, i, j, pairs, step, max_steps):
             R = 2.0 * rigidity_matrix(x, pairs)
             x = x - np.linalg.lstsq(R, residual)[0]
         previous = v
-        path[k + 1] = x
+        for c in range(D):
+            path[k + 1, c] = x[c]
         overlapping = touching = False     # one pass over the pairs; an overlap ends the walk first
         for a in range(N):
             for b in range(a + 1, N):

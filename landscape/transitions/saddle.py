@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from landscape.potentials.energy import centroid, energy_gradient
+from landscape.potentials.energy import centroid, energy_gradient, energy_gradient_pulled
 from landscape.potentials.hessian import hessian
 from landscape.optimisation.minimize import max_abs, biggest_step
 
@@ -128,7 +128,7 @@ def follow_mode(x0, direction, species, sigma, eps, r_cut, m, n, gtol, max_iter,
     previous = direction / np.sqrt(np.sum(direction * direction))
     trust = trust0
     last_sign = 0.0
-    u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+    u = energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, 0.0, g)
     gmax = max_abs(g)
     for it in range(max_iter):
         w, V = projected_modes(x, species, sigma, eps, r_cut, m, n)
@@ -139,19 +139,25 @@ def follow_mode(x0, direction, species, sigma, eps, r_cut, m, n, gtol, max_iter,
             v = -v
         F = V.T @ g
         newton = w[k] < 0.0 and gmax < 1e-6
+        # element loops rather than array expressions (h += c * V[:, i]): the same operations,
+        # without compiling numba's broadcasting checks and their messages on a first run
         h = np.zeros(D)
         for i in range(D - 3):
             b = w[i]
             if newton:
-                if abs(b) > 1e-10 * abs(w[-1]):
-                    h -= (F[i] / b) * V[:, i]
+                if not abs(b) > 1e-10 * abs(w[-1]):
+                    continue
+                c = -(F[i] / b)
             elif i == k:
-                h += _uphill(F[i], b, trust) * V[:, i]
+                c = _uphill(F[i], b, trust)
             else:
-                h += _downhill(F[i], b, trust) * V[:, i]
+                c = _downhill(F[i], b, trust)
+            for j in range(D):
+                h[j] += c * V[j, i]
         h = _cap(h, trust)
-        x += h
-        u = energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
+        for j in range(D):
+            x[j] += h[j]
+        u = energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, 0.0, g)
         gmax = max_abs(g)
         if not np.isfinite(u) or not gmax < 1e6 or dissociated(x, species, sigma, 1.8):
             return x, u, gmax, it + 1, LOST
@@ -179,7 +185,8 @@ def search_batch(starts, directions, species, sigma, eps, r_cut, m, n, gtol, max
     for k in range(M):
         x, u, gmax, _, status = follow_mode(starts[k], directions[k], species, sigma, eps, r_cut, m, n, gtol,
                                             max_iter, trust0, trust_max)
-        xs[k] = x
+        for j in range(x.shape[0]):      # not xs[k] = x: see follow_mode
+            xs[k, j] = x[j]
         us[k] = u
         gs[k] = gmax
         st[k] = status
