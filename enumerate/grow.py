@@ -18,6 +18,7 @@ import numpy as np
 
 from enumerate.sites import contact_sites, overlaps
 from landscape.optimisation.classify import Relaxer, relax
+from landscape.optimisation.warmup import compile_ahead
 from landscape.model.records import (Catalog, Cluster, CompositionEntry, empty_stats, index_minima, minima_arrays,
                                minima_from_arrays)
 from landscape.model.composition import compositions_of, species_array
@@ -167,6 +168,7 @@ def grow(potential: Potential, nmax: int = NMAX_DEFAULT, compositions: list[tupl
         bar = tqdm(total=sum(len(c) for c in plan.values()), unit="composition", desc="growing", leave=False)
     try:
         with Pool(workers) as pool:
+            compile_ahead(pool, potential)      # a first run: the kernels compile side by side
             for n in range(2, nmax + 1):
                 # every composition of this size in one map: they grow from size n - 1 only
                 todo = [k for k in plan[n] if k not in reused] if n > 2 else []

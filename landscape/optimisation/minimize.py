@@ -202,7 +202,7 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
 
 
 @njit(cache=True)
-def _projected_newton_step(H, g, x, p, A, rot):
+def projected_newton_step(H, g, x, p, A, rot):
     """Newton step p = -(H + c P)^-1 g with P the projector on the three rigid-body
     modes (two translations, rotation about the centroid) and c the largest
     diagonal element of H, by Cholesky.  Returns False, leaving p undefined, if
@@ -291,7 +291,7 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
             status = CONVERGED
             break
         H = hessian(x, species, sigma, eps, r_cut, m, n)
-        if not _projected_newton_step(H, g, x, p, work, rot):
+        if not projected_newton_step(H, g, x, p, work, rot):
             # not positive definite off the rigid-body modes: the |lambda| step
             w, V = np.linalg.eigh(H)
             lam_max = max(abs(w[0]), abs(w[-1]))

@@ -23,11 +23,12 @@ import numpy as np
 from landscape.identity.minima_index import MinimaIndex
 from landscape.model.records import MINIMUM, MISSING, Catalog, CompositionEntry, End, add_minima
 from landscape.optimisation.classify import Classifier
+from landscape.optimisation.warmup import compile_ahead
 from landscape.parallel import Pool
 from landscape.settings import ConnectSettings
 from landscape.transitions.network import connected_components
 from landscape.transitions.saddle import nudged_elastic_band
-from landscape.transitions.search import (SearchTask, judge_and_connect, saddle_near, search_from_minimum,
+from landscape.transitions.search import (CONNECT, SearchTask, judge_and_connect, saddle_near, search_from_minimum,
                                           searches_per_minimum)
 
 
@@ -201,6 +202,7 @@ def connect(catalog: Catalog, entries: list[CompositionEntry], settings: Connect
     used = settings.for_well(catalog.potential.well_width())     # what the search runs with
     plans = [search_tasks(catalog, entry, used) for entry in entries]
     with Pool(workers) as pool:
+        compile_ahead(pool, catalog.potential, CONNECT)     # a first run: the kernels compile side by side
         groups = pool.map_groups(search_from_minimum, plans, chunksize=1)
         for entry, tasks, results in zip(entries, plans, groups):
             result = finish_composition(catalog, entry, used, tasks, results)

@@ -31,9 +31,10 @@ from landscape.identity.labels import canonical_form
 from landscape.model.records import FRAGMENTED, MINIMUM, MISSING, UNSTABLE, End, TransitionState
 from landscape.optimisation.classify import KNOWN, NEW, Classifier
 from landscape.optimisation.minimize import minimize
+from landscape.optimisation.warmup import dimer_configuration, group
 from landscape.potentials.energy import energy, gradient
 from landscape.potentials.hessian import hessian
-from landscape.settings import ConnectSettings, child_rng
+from landscape.settings import ConnectSettings, MinimiserSettings, child_rng
 from landscape.transitions.saddle import CONVERGED, follow_mode, projected_modes, search_batch
 
 
@@ -253,3 +254,46 @@ def search_from_minimum(task: SearchTask) -> SearchResult:
                                                                     task.first_start + len(starts))
         found += by_walks
     return SearchResult(int(np.count_nonzero(status == CONVERGED)), found, walks, to_contact, plateaus)
+
+
+# warm-up groups of `clusters connect` (landscape.optimisation.warmup): each kernel called on a
+# dimer with the argument types the searches' own calls have
+@group("saddle", ("landscape.transitions.saddle:search_batch", "landscape.transitions.saddle:projected_modes"))
+def _compile_saddle(potential) -> None:
+    x, species = dimer_configuration(potential)
+    s, m = ConnectSettings(), MinimiserSettings()
+    projected_modes(x, species, *potential.tables())
+    search_batch(x[None, :], np.ones((1, x.shape[0])), species, *potential.tables(), m.gradient_tol, 2,
+                 s.trust, s.trust_max)
+
+
+@group("walk", ("landscape.transitions.floppy:floppy_walk", "landscape.potentials.energy:energy"))
+def _compile_walk(potential) -> None:
+    from landscape.transitions.floppy import floppy_walk
+    x, species = dimer_configuration(potential)
+    s = ConnectSettings()
+    floppy_walk(x, species, potential.r_inflection, 0.95 * potential.sigma, np.int64(0), np.int64(1),
+                np.zeros((0, 2), dtype=np.int64), s.walk_step, 2)
+    energy(x, species, *potential.tables())
+    gradient(x, species, *potential.tables())
+
+
+@group("look-up", ("landscape.identity.graph_keys:relabelled_keys", "landscape.identity.known_minima:look_up_block"))
+def _compile_look_up(potential) -> None:
+    from enumerate.grow import dimer
+    from landscape.settings import GrowthSettings
+    x, species = dimer_configuration(potential)
+    settings = GrowthSettings()
+    classifier = Classifier.for_entry(dimer(1, 1, potential, settings), potential, settings)
+    classifier.classify(x, 0.0, 1.0, species)
+
+
+@group("band", ("landscape.transitions.saddle:nudged_elastic_band",))
+def _compile_band(potential) -> None:
+    from landscape.transitions.saddle import nudged_elastic_band
+    x, species = dimer_configuration(potential)
+    nudged_elastic_band(np.stack([x, x, x]), species, *potential.tables(), 1.0, 2, 1e-3, 0.02)
+
+
+# the two searches side by side, then the look-up of their ends beside the band of connect
+CONNECT = (("saddle", "walk"), ("look-up", "band"))

@@ -1,0 +1,130 @@
+"""Compile the kernels a command needs in parallel, before the work starts.
+
+On a first run (an empty numba cache) a command spends most of its time compiling, one
+kernel after another in one process.  Kernels that do not call one another can compile at
+the same time in different workers; numba's cache then hands each compiled kernel to every
+process that needs it (a kernel calling one compiled elsewhere loads it from the cache and
+links it in).  `compile_ahead` runs named groups of warm-up calls, stage by stage, one group
+per worker: a group compiles (or, with a warm cache, loads) its kernels by calling them on a
+dimer, with the argument types the command's own calls have.  Nothing computed here is kept;
+results never depend on it.
+
+Groups here are the minimiser's and the classifier's; other layers add their own
+(landscape.transitions.connect).
+"""
+from __future__ import annotations
+
+import importlib
+from typing import Callable
+
+import numpy as np
+
+from landscape.parallel import Pool
+from landscape.potentials.pair import Potential
+from landscape.settings import MinimiserSettings
+
+GROUPS: dict[str, Callable[[Potential], None]] = {}
+PROBES: dict[str, tuple[str, ...]] = {}
+
+
+def group(name: str, probes: tuple[str, ...]):
+    """Register fn(potential) as the warm-up group `name`; probes: 'module:kernel' of the kernels
+    it compiles last (whose presence in numba's cache says the group has nothing to do)."""
+    def register(fn):
+        GROUPS[name] = fn
+        PROBES[name] = probes
+        return fn
+    return register
+
+
+def _kernel(path: str):
+    module, name = path.split(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def cached(kernel, potential: Potential) -> bool:
+    """Whether numba's on-disk cache holds `kernel` compiled on this machine, for this potential's
+    exponents where it takes them.  Reads the cache's index only (numba's own, not public API:
+    where it cannot be read, True, so that nothing is compiled ahead)."""
+    try:
+        from landscape.potentials.exponents import ExponentType
+        cache = kernel._cache
+        magic = kernel.targetctx.codegen().magic_tuple()
+        index = cache._cache_file._load_index()
+        exponents = {ExponentType(potential.m), ExponentType(potential.n)}
+        for signature, key_magic, _ in index:
+            types = set(signature)
+            takes_exponents = any(isinstance(t, ExponentType) for t in types)
+            if key_magic == magic and (not takes_exponents or exponents <= types):
+                return True
+        return False
+    except Exception:
+        return True
+
+
+def dimer_configuration(potential: Potential) -> tuple[np.ndarray, np.ndarray]:
+    """(x (4,), species (2,) int64): an S and an L bubble at their pair's minimum."""
+    species = np.array([0, 1], dtype=np.int64)
+    return np.array([0.0, 0.0, potential.r_min[0, 1], 0.0]), species
+
+
+@group("lbfgs", ("landscape.optimisation.minimize:lbfgs",))
+def _lbfgs(potential: Potential) -> None:
+    from landscape.optimisation.minimize import lbfgs
+    x, species = dimer_configuration(potential)
+    m = MinimiserSettings()
+    lbfgs(x, species, *potential.tables(), m.gradient_tol, m.max_iterations, m.max_step)
+
+
+@group("hessian", ("landscape.potentials.hessian:hessian", "landscape.optimisation.minimize:projected_newton_step"))
+def _hessian(potential: Potential) -> None:
+    from landscape.optimisation.minimize import projected_newton_step
+    from landscape.potentials.hessian import hessian
+    x, species = dimer_configuration(potential)
+    H = hessian(x, species, *potential.tables())
+    D = x.shape[0]
+    projected_newton_step(H, np.zeros(D), x, np.empty(D), np.empty((D, D)), np.empty(D))
+
+
+@group("minimize", ("landscape.optimisation.minimize:minimize",))
+def _minimize(potential: Potential) -> None:
+    from landscape.optimisation.classify import relax
+    x, species = dimer_configuration(potential)
+    relax(x, species, potential, MinimiserSettings())
+
+
+@group("keys", ("landscape.identity.graph_keys:block_keys", "landscape.identity.graph_keys:fingerprint_of"))
+def _keys(potential: Potential) -> None:
+    from landscape.identity.graph_keys import block_keys
+    from landscape.identity.minima_index import fingerprint
+    x, species = dimer_configuration(potential)
+    block_keys(x[None, :], species, potential.r_inflection)
+    fingerprint(x.reshape(2, 2), species)
+
+
+# the minimiser's chain: L-BFGS and the Hessian side by side, then minimize (which links both)
+# beside the classifier's keys
+MINIMISER = (("lbfgs", "hessian"), ("minimize", "keys"))
+
+
+def _run_group(task: tuple[str, Potential]) -> None:
+    name, potential = task
+    GROUPS[name](potential)
+
+
+def compile_ahead(pool: Pool, potential: Potential, stages=MINIMISER) -> None:
+    """Run the warm-up groups of each stage that numba's cache lacks in pool's workers, one group
+    per worker, a stage after the one before (a stage with one such group: in this process).
+    Nothing to gain (and nothing done) with one worker or a Dask scheduler (whose workers are
+    other machines with caches of their own)."""
+    if pool.workers <= 1 or pool.scheduler is not None:
+        return
+    # with a warm cache, nothing: workers forked now would each load every kernel from the cache,
+    # where those forked later inherit them from the parent
+    stages = [[name for name in stage if not all(cached(_kernel(p), potential) for p in PROBES[name])]
+              for stage in stages]
+    for stage in stages:
+        if len(stage) > 1:
+            list(pool.map(_run_group, [(name, potential) for name in stage], chunksize=1))
+        elif stage:
+            _run_group((stage[0], potential))

@@ -1,0 +1,75 @@
+"""compile_ahead: the warm-up groups compile the specialisations the commands then use, and
+only the groups numba's cache lacks run."""
+import os
+import subprocess
+import sys
+
+import pytest
+from numba import njit
+
+from landscape.optimisation import warmup
+from landscape.parallel import Pool
+from landscape.potentials.pair import Potential
+
+# In a fresh process with an empty numba cache: the groups' calls, then a small build and
+# connect with one worker.  The work must compile nothing more (else the warm-up compiled other
+# specialisations than the commands use, and a first run would compile again, kernel after kernel).
+_CHECK = """
+from numba.core import event
+from landscape.optimisation.warmup import GROUPS, MINIMISER
+from landscape.transitions.search import CONNECT
+from landscape.potentials.pair import Potential
+from landscape.settings import ConnectSettings
+from enumerate.grow import grow
+from landscape.transitions.connect import connect
+
+compiled = []
+class Record(event.Listener):
+    def on_start(self, ev):
+        f = ev.data["dispatcher"].py_func
+        if f.__module__.startswith(("landscape.", "enumerate.")):
+            compiled.append(f.__module__ + "." + f.__qualname__)
+    def on_end(self, ev):
+        pass
+
+potential = Potential(12, 6)
+for stage in MINIMISER + CONNECT:
+    for name in stage:
+        GROUPS[name](potential)
+event.register("numba:compile", Record())
+catalog = grow(potential, nmax=4, workers=1)
+connect(catalog, [catalog.entries[(2, 2)], catalog.entries[(1, 3)]], ConnectSettings(), workers=1)
+print(sorted(set(compiled)))
+"""
+
+
+def test_the_groups_compile_what_growth_and_connect_use(tmp_path):
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"))
+    done = subprocess.run([sys.executable, "-c", _CHECK], env=env, capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "[]", done.stdout
+
+
+def test_only_the_groups_the_cache_lacks_run(monkeypatch):
+    potential = Potential(12, 6)
+    for name in ("lbfgs", "hessian"):
+        warmup.GROUPS[name](potential)           # compiled (or loaded): in the cache from now on
+    ran = []
+    monkeypatch.setitem(warmup.GROUPS, "stub", lambda p: ran.append(p))
+    monkeypatch.setitem(warmup.PROBES, "stub", (f"{__name__}:_never_compiled",))
+    with Pool(2) as pool:
+        warmup.compile_ahead(pool, potential, (("lbfgs", "hessian"), ("stub",)))
+    assert ran == [potential]                    # the one group lacking: run here, not in a worker
+    assert warmup.cached(warmup._kernel("landscape.optimisation.minimize:lbfgs"), potential)
+    assert not warmup.cached(_never_compiled, potential)
+    assert not warmup.cached(warmup._kernel("landscape.optimisation.minimize:lbfgs"), Potential(13, 7))
+
+
+def test_one_worker_compiles_nothing_ahead(monkeypatch):
+    monkeypatch.setitem(warmup.GROUPS, "lbfgs", lambda p: pytest.fail("ran with one worker"))
+    with Pool(1) as pool:
+        warmup.compile_ahead(pool, Potential(12, 6))
+
+
+@njit(cache=True)
+def _never_compiled(x):
+    return x
