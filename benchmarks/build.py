@@ -1,11 +1,13 @@
-"""Time a full all-composition catalogue build, cold (empty numba cache) and warm.
+"""Time a full all-composition catalogue build, cold (empty numba cache) and warm; then the first connect.
 
-    python benchmarks/build.py [--nmax 7] [--potential 12,6] [--mixing jkr] [--workers K]
+    python benchmarks/build.py [--nmax 7] [--potential 12,6] [--mixing jkr] [--workers K] [--no-connect]
 
 The growth alone (--no-complete); with --nmax 8 or more also the default build,
 which checks each size (basin hopping, random quenches, the neighbourhood survey) before the next grows:
 once to compile the check's kernels, then warm.
 
+Then `clusters connect` of the built file twice, each on a fresh copy: first (its own kernels
+compiling, the build's cached, as for a user whose second command it is), then warm.
 Prints wall time, minimisations and candidates per second, and peak memory.
 """
 from __future__ import annotations
@@ -13,6 +15,7 @@ from __future__ import annotations
 import argparse
 import os
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -36,12 +39,26 @@ def run_build(potential: str, mixing: str, workers: int, out: str, cache: str, n
     return wall, peak_kb
 
 
+def run_connect(built: str, workers: int, cache: str) -> float:
+    """Wall time of `clusters connect` on a fresh copy of the built file."""
+    copy = built.replace(".h5", "-connect.h5")
+    shutil.copy(built, copy)
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "landscape.cli", "connect", copy, "--workers", str(workers), "--quiet"],
+                   env=env, check=True, stdout=subprocess.DEVNULL)
+    wall = time.perf_counter() - start
+    os.remove(copy)
+    return wall
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--potential", default="12,6")
     ap.add_argument("--mixing", default="jkr")
     ap.add_argument("--workers", type=int, default=os.cpu_count())
     ap.add_argument("--nmax", type=int, default=7)
+    ap.add_argument("--no-connect", action="store_true", help="leave out the first connect")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "bench.h5")
@@ -57,11 +74,14 @@ def main():
             mins = sum(e.stats["minimisations"] for e in catalog.entries.values())
             cands = sum(e.stats["candidates"] for e in catalog.entries.values())
             rows.append((label, wall, mins, mins / wall, cands / wall, peak / 1024))
+        connects = [] if args.no_connect else [run_connect(out, args.workers, cache) for _ in range(2)]
     print(f"# full build N <= {args.nmax}, all compositions, LJ({args.potential}) {args.mixing}, "
           f"{args.workers} workers, {os.cpu_count()} cores; wall time includes interpreter start")
     print(f"{'run':<22} {'wall s':>8} {'minimisations':>14} {'min/s':>9} {'cand/s':>9} {'peak MiB':>9}")
     for label, wall, mins, mps, cps, mem in rows:
         print(f"{label:<22} {wall:8.2f} {mins:14d} {mps:9.0f} {cps:9.0f} {mem:9.0f}")
+    for label, wall in zip(("connect first", "connect warm"), connects):
+        print(f"{label:<22} {wall:8.2f}")
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@
 
 Runs in turn, each in a process of its own, and prints their tables:
   build.py     the first `clusters build` (N <= 7) with an empty private numba cache, against
-               the same build warm;
+               the same build warm, and the first `clusters connect` of it against connect warm;
   writes.py    each small write (sample, completeness record, transition states) against the
                whole read-and-rewrite every write cost before, by catalogue size, and the whole
                `clusters sample --runs 10` command;
@@ -47,6 +47,10 @@ def main():
         if len(walls) >= 2:
             summary.append(f"first build / warm build: {walls[0]:.1f} s / {min(walls[1:]):.1f} s = "
                            f"{walls[0] / min(walls[1:]):.1f}x")
+        connects = [float(m.group(1)) for m in re.finditer(r"^connect (?:first|warm)\s+([\d.]+)", out, re.M)]
+        if len(connects) == 2:
+            summary.append(f"first connect / warm connect: {connects[0]:.1f} s / {connects[1]:.1f} s = "
+                           f"{connects[0] / connects[1]:.1f}x")
     if "writes" not in skip:
         out = run("writes.py")
         for m in re.finditer(r"^\s*(\S+\.h5)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)\s+([\d.]+)", out, re.M):

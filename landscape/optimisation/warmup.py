@@ -5,12 +5,12 @@ kernel after another in one process.  Kernels that do not call one another can c
 the same time in different workers; numba's cache then hands each compiled kernel to every
 process that needs it (a kernel calling one compiled elsewhere loads it from the cache and
 links it in).  `compile_ahead` runs named groups of warm-up calls, stage by stage, one group
-per worker: a group compiles (or, with a warm cache, loads) its kernels by calling them on a
-dimer, with the argument types the command's own calls have.  Nothing computed here is kept;
-results never depend on it.
+per worker: a group compiles its kernels by calling them on a dimer, with the argument types
+the command's own calls have; a group whose kernels numba's cache already holds is skipped.
+Nothing computed here is kept; results never depend on it.
 
 Groups here are the minimiser's and the classifier's; other layers add their own
-(landscape.transitions.connect).
+(landscape.transitions.search, for connect).
 """
 from __future__ import annotations
 
@@ -102,8 +102,25 @@ def _keys(potential: Potential) -> None:
     fingerprint(x.reshape(2, 2), species)
 
 
+@group("look-up", ("landscape.identity.graph_keys:relabelled_keys", "landscape.identity.known_minima:look_up_block"))
+def _look_up(potential: Potential) -> None:
+    """The catalogue look-up of a classifier (its index of one minimum: the dimer)."""
+    from landscape.optimisation.classify import Classifier, cluster_from_minimum
+    from landscape.identity.minima_index import MinimaIndex
+    from landscape.optimisation.stability import assess
+    from landscape.potentials.energy import energy
+    from landscape.settings import GrowthSettings
+    x, species = dimer_configuration(potential)
+    settings = GrowthSettings()
+    u = energy(x, species, *potential.tables())
+    cluster = cluster_from_minimum(x, u, 0.0, species, assess(x, species, potential, 0.0, settings.minimiser))
+    classifier = Classifier(MinimaIndex.of([cluster], settings), 1, potential, settings)
+    classifier.classify(x, u, 0.0, species)
+
+
 # the minimiser's chain: L-BFGS and the Hessian side by side, then minimize (which links both)
-# beside the classifier's keys
+# beside the classifier's keys.  Not the look-up: growth's workers compile it in their first
+# tasks, side by side (benchmarks/build.py: a stage of its own makes a first build 4 s slower)
 MINIMISER = (("lbfgs", "hessian"), ("minimize", "keys"))
 
 

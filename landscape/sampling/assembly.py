@@ -301,17 +301,17 @@ def _bootstrap(first: dict, levels: list, K: int, redraws: int, rng: np.random.G
     return np.divide(q, total, out=q.copy(), where=total > 0)
 
 
-def _propagate(first: dict, levels: list, counts_of) -> tuple[dict, dict, dict]:
-    """The chain from first {state: chance}; levels [[Step, ...] per insertion]; counts_of(step)
-    gives a step's counts (the stored ones, or a bootstrap redraw).  Returns (the last level
-    {outcome: chance}, {state before the last insertion: {outcome: chance}}, lost {kind: chance})."""
+def _propagate(first: dict, levels: list) -> tuple[dict, dict, dict]:
+    """The chain from first {state: chance}; levels [[Step, ...] per insertion], each step with
+    its counts.  Returns (the last level {outcome: chance}, {state before the last insertion:
+    {outcome: chance}}, lost {kind: chance}).  (The bootstrap propagates its redraws as arrays.)"""
     level, lost, last = dict(first), {FRAGMENTS: 0.0, OTHER: 0.0, NOT_PLACED: 0.0, "pruned": 0.0}, {}
     for steps in levels:
         nxt, last = {}, {}
         followed = {step.state for step in steps}
         lost["pruned"] += sum(p for state, p in level.items() if state not in followed)
         for step in steps:
-            counts = counts_of(step)
+            counts = step.counts
             total = sum(counts.values())
             for outcome, n in counts.items():
                 chance = step.weight * level[step.state] * n / total
@@ -380,8 +380,8 @@ def predict_insertion(catalog: Catalog, composition: tuple[int, int], settings: 
                 have = kept.get(piece_key, np.zeros((0, g.shape[1])))
                 kept[piece_key] = np.concatenate([have, g])[:GEOMETRIES]
         levels.append(steps)
-        level = _propagate(level, [steps], lambda st: st.counts)[0]     # one insertion on from here
-    final, last, lost = _propagate(first, levels, lambda st: st.counts)
+        level = _propagate(level, [steps])[0]     # one insertion on from here
+    final, last, lost = _propagate(first, levels)
     K = len(catalog.entries[composition].clusters)
     P = np.array([final.get(j + 1, 0.0) for j in range(K)])
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(n_s, n_l, 1 << 20)))
@@ -449,7 +449,7 @@ def check_levels(catalog: Catalog, assembly_: Assembly, settings: InsertionSetti
             state = states_of(xs[row:row + 1], species, names, potential)[0][0]
             protocol[state] = protocol.get(state, 0) + 1
         measured = sum(protocol.values())
-        model = _propagate(first, assembly_.levels[:k - 1], lambda st: st.counts)[0]
+        model = _propagate(first, assembly_.levels[:k - 1])[0]
         mass = sum(model.values())
         met = set(protocol) | set(model)
         diff = {st: protocol.get(st, 0) / measured - model.get(st, 0.0) / mass for st in met}

@@ -278,16 +278,6 @@ def _compile_walk(potential) -> None:
     gradient(x, species, *potential.tables())
 
 
-@group("look-up", ("landscape.identity.graph_keys:relabelled_keys", "landscape.identity.known_minima:look_up_block"))
-def _compile_look_up(potential) -> None:
-    from enumerate.grow import dimer
-    from landscape.settings import GrowthSettings
-    x, species = dimer_configuration(potential)
-    settings = GrowthSettings()
-    classifier = Classifier.for_entry(dimer(1, 1, potential, settings), potential, settings)
-    classifier.classify(x, 0.0, 1.0, species)
-
-
 @group("band", ("landscape.transitions.saddle:nudged_elastic_band",))
 def _compile_band(potential) -> None:
     from landscape.transitions.saddle import nudged_elastic_band
@@ -295,5 +285,6 @@ def _compile_band(potential) -> None:
     nudged_elastic_band(np.stack([x, x, x]), species, *potential.tables(), 1.0, 2, 1e-3, 0.02)
 
 
-# the two searches side by side, then the look-up of their ends beside the band of connect
+# the two searches side by side, then the catalogue look-up (landscape.optimisation.warmup) of
+# their ends beside connect's elastic band
 CONNECT = (("saddle", "walk"), ("look-up", "band"))

@@ -11,12 +11,13 @@ from landscape.optimisation import warmup
 from landscape.parallel import Pool
 from landscape.potentials.pair import Potential
 
-# In a fresh process with an empty numba cache: the groups' calls, then a small build and
-# connect with one worker.  The work must compile nothing more (else the warm-up compiled other
+# In a fresh process with an empty numba cache: compile_ahead (the groups in two workers), then
+# a small build and connect with one worker, in this process.  The work must compile nothing more (else the warm-up compiled other
 # specialisations than the commands use, and a first run would compile again, kernel after kernel).
 _CHECK = """
 from numba.core import event
-from landscape.optimisation.warmup import GROUPS, MINIMISER
+from landscape.optimisation.warmup import MINIMISER, compile_ahead
+from landscape.parallel import Pool
 from landscape.transitions.search import CONNECT
 from landscape.potentials.pair import Potential
 from landscape.settings import ConnectSettings
@@ -33,9 +34,8 @@ class Record(event.Listener):
         pass
 
 potential = Potential(12, 6)
-for stage in MINIMISER + CONNECT:
-    for name in stage:
-        GROUPS[name](potential)
+with Pool(2) as pool:                   # as a first run does: each group in a worker
+    compile_ahead(pool, potential, MINIMISER + CONNECT)
 event.register("numba:compile", Record())
 catalog = grow(potential, nmax=4, workers=1)
 connect(catalog, [catalog.entries[(2, 2)], catalog.entries[(1, 3)]], ConnectSettings(), workers=1)

@@ -23,7 +23,7 @@ def test_the_chain_of_a_two_parent_toy_network_is_the_hand_computation():
     first = {(L,): 1.0}
     levels = [[Step((L,), 0, 1.0, {(DIMER,): 30, PAIR: 10})],
               [Step((DIMER,), 0, 1.0, {1: 50, 2: 50}), Step(PAIR, 0, 1.0, {1: 2, FRAGMENTS: 1, NOT_PLACED: 1})]]
-    final, last, lost = assembly._propagate(first, levels, lambda step: step.counts)
+    final, last, lost = assembly._propagate(first, levels)
     assert final[1] == pytest.approx(3 / 4 * 1 / 2 + 1 / 4 * 1 / 2)
     assert final[2] == pytest.approx(3 / 4 * 1 / 2)
     assert lost[FRAGMENTS] == pytest.approx(1 / 16) and lost[NOT_PLACED] == pytest.approx(1 / 16)
@@ -47,7 +47,7 @@ def test_probability_is_conserved_and_reproducible(catalog_12_6, predicted):
     a = predicted
     K = len(catalog_12_6.entries[(2, 2)].clusters)
     assert a.probability.shape == (K,) and a.probability.sum() == pytest.approx(1.0)
-    final = assembly._propagate({(S,): 0.5, (L,): 0.5}, a.levels, lambda step: step.counts)[0]
+    final = assembly._propagate({(S,): 0.5, (L,): 0.5}, a.levels)[0]
     assert sum(final.values()) + sum(a.lost.values()) == pytest.approx(1.0)
     assert set(a.lost) == {FRAGMENTS, OTHER, NOT_PLACED, "pruned"}
     for j, made in enumerate(a.through):            # the parents' shares of each cluster add up
