@@ -135,10 +135,10 @@ def _energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
 
 @njit(cache=True)
 def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
-    """U(x); writes dU/dx into g, shape (2N,) (the pair loop of _energy_gradient, inlined: a
-    numba call costs tens of ns, a third of an N = 6 evaluation).  Kernels that call it once
-    per step rather than in a tight loop take energy_gradient_pulled with pull 0, which
-    L-BFGS compiles anyway."""
+    """U(x); writes dU/dx into g, shape (2N,) (the pair loop of _energy_gradient, inlined:
+    through a call to energy_gradient_pulled a 3S3L evaluation takes 185 ns instead of 126,
+    benchmarks/energy.py).  Kernels that evaluate once per step rather than in a tight loop
+    take energy_gradient_pulled with pull 0, which L-BFGS compiles anyway."""
     return _energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
 
 
