@@ -100,18 +100,21 @@ def build_parser(commands=None) -> Parser:
     return parser
 
 
-_announcing = {"registered": False, "active": False, "said": False}
+_announcing = {"registered": False, "active": False, "said": None}
 # the commands whose first run on a machine compiles the kernels (light ones never import numba)
 _COMPILING = {"build", "complete", "certify", "connect", "sample", "identify", "gap", "verify", "rates", "sweep"}
 
 
 def _announce_compiling() -> None:
     """While a command runs (_announcing["active"]), the first time numba starts compiling one of the
-    package's kernels in this process (the first run on a machine, or after an upgrade: the cache
-    is cold), say so on stderr, once, so that the pause that follows is explained."""
+    package's kernels (the first run on a machine, or after an upgrade: the cache is cold), say so
+    on stderr, once, so that the pause that follows is explained.  Once per command, in whichever
+    of its processes compiles first: a first run compiles in the workers (compile_ahead), which
+    inherit the listener and the shared flag `said` when they fork."""
     if _announcing["registered"]:
         return
     import importlib
+    import multiprocessing
     try:
         # by name: this module holds no kernels, and a numba import statement would make every edit of
         # it change the kernel cache folder (landscape.kernel_sources)
@@ -119,15 +122,18 @@ def _announce_compiling() -> None:
     except ImportError:
         return
     _announcing["registered"] = True
-    pid = os.getpid()
+    said = _announcing["said"] = multiprocessing.get_context("fork").Value("b", 0)
 
     class FirstCompile(event.Listener):
         def on_start(self, ev):
-            if _announcing["said"] or not _announcing["active"] or os.getpid() != pid:
+            if said.value or not _announcing["active"]:
                 return
             module = getattr(getattr(ev.data.get("dispatcher"), "py_func", None), "__module__", "") or ""
             if module.startswith(("landscape.", "enumerate.")):
-                _announcing["said"] = True
+                with said.get_lock():
+                    if said.value:
+                        return
+                    said.value = 1
                 print("compiling numba kernels: once per machine and potential exponents (10-30 s), cached "
                       "for every later run", file=sys.stderr, flush=True)
 

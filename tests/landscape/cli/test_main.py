@@ -71,9 +71,10 @@ def test_a_command_says_once_when_it_starts_compiling_kernels(capsys):
     import landscape.cli as cli
     from landscape.optimisation.minimize import minimize
     cli._announce_compiling()
-    state = dict(cli._announcing)
+    state, said = dict(cli._announcing), cli._announcing["said"].value
     try:
-        cli._announcing.update(active=False, said=False)
+        cli._announcing["active"] = False
+        cli._announcing["said"].value = 0
         event.start_event("numba:compile", data={"dispatcher": minimize})
         assert capsys.readouterr().err == ""
         cli._announcing["active"] = True
@@ -82,3 +83,4 @@ def test_a_command_says_once_when_it_starts_compiling_kernels(capsys):
         assert capsys.readouterr().err.count("compiling numba kernels: once per machine") == 1
     finally:
         cli._announcing.update(state)
+        cli._announcing["said"].value = said

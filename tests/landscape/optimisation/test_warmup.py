@@ -11,8 +11,8 @@ from landscape.optimisation import warmup
 from landscape.parallel import Pool
 from landscape.potentials.pair import Potential
 
-# In a fresh process with an empty numba cache: compile_ahead (the groups in two workers), then
-# a small build and connect with one worker, in this process.  The work must compile nothing more (else the warm-up compiled other
+# In a fresh process with an empty numba cache: compile_ahead (the groups in two workers, with the
+# command's compiling line on), then a small build and connect with one worker, in this process.  The work must compile nothing more (else the warm-up compiled other
 # specialisations than the commands use, and a first run would compile again, kernel after kernel).
 _CHECK = """
 from numba.core import event
@@ -33,9 +33,13 @@ class Record(event.Listener):
     def on_end(self, ev):
         pass
 
+import landscape.cli as cli
+cli._announce_compiling()               # as a computing command does
+cli._announcing["active"] = True
 potential = Potential(12, 6)
 with Pool(2) as pool:                   # as a first run does: each group in a worker
     compile_ahead(pool, potential, MINIMISER + CONNECT)
+cli._announcing["active"] = False
 event.register("numba:compile", Record())
 catalog = grow(potential, nmax=4, workers=1)
 connect(catalog, [catalog.entries[(2, 2)], catalog.entries[(1, 3)]], ConnectSettings(), workers=1)
@@ -47,6 +51,8 @@ def test_the_groups_compile_what_growth_and_connect_use(tmp_path):
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"))
     done = subprocess.run([sys.executable, "-c", _CHECK], env=env, capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "[]", done.stdout
+    # the workers compiled, and one of them said so, once
+    assert done.stderr.count("compiling numba kernels: once per machine") == 1, done.stderr
 
 
 def test_only_the_groups_the_cache_lacks_run(monkeypatch):
