@@ -155,6 +155,20 @@ def _sample_every_composition(path: str, grid: SweepGrid) -> None:
     update_catalog(path, chain(*merges), computed=catalog)      # one write for all of them
 
 
+def pairs_taking_turns(points: list[Potential]) -> list[Potential]:
+    """points reordered so that exponent pairs take turns: each pair's first point, then each
+    pair's second, ...  Each (m, n) compiles kernels of its own (exponents are compile-time
+    constants); in this order, on a first run, workers compile different pairs side by side
+    rather than the same pair at once (numba's cache then hands each pair's kernels to all)."""
+    turn: dict[tuple, int] = {}
+    ranked = []
+    for p in points:
+        pair = (p.m, p.n)
+        ranked.append((turn.get(pair, 0), len(ranked), p))
+        turn[pair] = turn.get(pair, 0) + 1
+    return [p for _, _, p in sorted(ranked, key=lambda r: r[:2])]
+
+
 def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> tuple[list, list]:
     """Build every grid point whose catalogue DIR lacks; returns (built, kept) lists of paths.
     progress(path) is called as each point lands."""
@@ -165,7 +179,7 @@ def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> 
         raise InputError(f"--out {folder} exists and is not a folder: a sweep writes a folder of catalogues")
     os.makedirs(folder, exist_ok=True)
     points = grid.points()
-    todo = [p for p in points if not point_done(point_path(folder, p), grid)]
+    todo = pairs_taking_turns([p for p in points if not point_done(point_path(folder, p), grid)])
     kept = [point_path(folder, p) for p in points if p not in todo]
     built = []
     for potential, data in zip(todo, stream_tasks(build_point, [PointTask(p, grid) for p in todo], workers)):

@@ -7,7 +7,7 @@ import os
 import numpy as np
 import pytest
 
-from landscape.analysis.sweep import SweepGrid, parse_ratios, point_path
+from landscape.analysis.sweep import SweepGrid, pairs_taking_turns, parse_ratios, point_path
 from landscape.cli import main
 from landscape.errors import InputError
 from landscape.storage.hdf5 import read_catalog
@@ -33,6 +33,16 @@ def test_ratios_and_grid_refuse_bad_input():
         SweepGrid(nmax=11)
     with pytest.raises(InputError, match="split it"):
         SweepGrid(ratios=parse_ratios("1:2:100000"))
+
+
+def test_exponent_pairs_take_turns_so_that_first_workers_compile_different_pairs():
+    points = SweepGrid().points()
+    order = pairs_taking_turns(points)
+    assert sorted(map(repr, order)) == sorted(map(repr, points))          # every point, once
+    pairs = [(p.m, p.n) for p in order]
+    assert pairs[:4] == [(12, 6), (15, 8), (20, 10), (30, 50)] and pairs[4:8] == pairs[:4]
+    for pair in set(pairs):                                               # each pair's points in grid order
+        assert [p for p in order if (p.m, p.n) == pair] == [p for p in points if (p.m, p.n) == pair]
 
 
 def test_a_file_in_the_way_of_the_folder_is_one_line(tmp_path, capsys):
