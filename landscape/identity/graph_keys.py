@@ -17,10 +17,12 @@ a minimum has few keys, all of which `relabelled_keys` lists; a key missed
 (a rounded sum on a rounding boundary) costs an extra pynauty call, never a
 wrong label.
 
-The helpers are inlined (inline="always") and rows are copied element by element: each
-separately compiled kernel compiles again everything it calls, and a slice assignment
-compiles numba's shape-mismatch error path, so on a first run (an empty numba cache) a
-chain of small kernels costs seconds more than one larger kernel.
+The helpers are inlined (inline="always"), rows are copied element by element, arrays are
+allocated by np.empty and filled by hand, and work lists are arrays, not Python lists: each
+separately compiled kernel compiles again everything it calls, a slice assignment compiles
+numba's shape-mismatch error path, and np.zeros, np.round, np.arange and the list methods are
+implementations of their own to compile, so on a first run (an empty numba cache) each costs
+a fraction of a second.
 """
 from __future__ import annotations
 
@@ -32,8 +34,9 @@ from numba import njit
 def pair_distances(x):
     """x (2N,) -> r (N, N)."""
     N = x.shape[0] // 2
-    r = np.zeros((N, N))
+    r = np.empty((N, N))
     for i in range(N):
+        r[i, i] = 0.0
         for j in range(i + 1, N):
             dx = x[2 * i] - x[2 * j]
             dy = x[2 * i + 1] - x[2 * j + 1]
@@ -76,17 +79,23 @@ def fingerprint_of(r, species):
 @njit(cache=True, inline="always")
 def _connected(adjacency):
     N = adjacency.shape[0]
-    seen = np.zeros(N, dtype=np.bool_)
-    stack = [0]
-    seen[0] = True
+    seen = np.empty(N, dtype=np.bool_)
+    for j in range(N):
+        seen[j] = j == 0
+    # breadth first: reached[:count] seen so far, reached[done:count] not yet expanded
+    # (arrays, not a list used as a stack: numba's list methods cost a first run seconds)
+    reached = np.empty(N, dtype=np.int64)
+    reached[0] = 0
     count = 1
-    while len(stack):
-        i = stack.pop()
+    done = 0
+    while done < count:
+        i = reached[done]
+        done += 1
         for j in range(N):
             if adjacency[i, j] and not seen[j]:
                 seen[j] = True
+                reached[count] = j
                 count += 1
-                stack.append(j)
     return count == N
 
 
@@ -94,19 +103,21 @@ def _connected(adjacency):
 def _order_criteria(r, species, r_contact):
     """(adjacency (N, N) uint8, contact numbers (N,), sums of distances rounded to 1e-6 (N,) int64)."""
     N = species.shape[0]
-    adjacency = np.zeros((N, N), dtype=np.uint8)
-    degree = np.zeros(N, dtype=np.int64)
-    total = np.zeros(N)
-    for i in range(N):
-        for j in range(N):
-            if i != j:
-                total[i] += r[i, j]
-                if r[i, j] < r_contact[species[i], species[j]]:
-                    adjacency[i, j] = 1
-                    degree[i] += 1
+    adjacency = np.empty((N, N), dtype=np.uint8)
+    degree = np.empty(N, dtype=np.int64)
     rounded = np.empty(N, dtype=np.int64)
     for i in range(N):
-        rounded[i] = np.int64(np.round(total[i] * 1e6))
+        total = 0.0
+        contacts = 0
+        for j in range(N):
+            adjacency[i, j] = 0
+            if i != j:
+                total += r[i, j]
+                if r[i, j] < r_contact[species[i], species[j]]:
+                    adjacency[i, j] = 1
+                    contacts += 1
+        degree[i] = contacts
+        rounded[i] = np.int64(np.rint(total * 1e6))     # half to even, as np.round
     return adjacency, degree, rounded
 
 
@@ -115,7 +126,9 @@ def _key_order(species, degree, rounded):
     """The bubbles in key order: by species, then contact number, then rounded distance sum, ties in
     index order (a stable insertion sort on the three criteria, most significant first)."""
     N = species.shape[0]
-    order = np.arange(N)
+    order = np.empty(N, dtype=np.int64)
+    for i in range(N):
+        order[i] = i
     for i in range(1, N):
         a = order[i]
         j = i - 1
@@ -166,25 +179,31 @@ def relabelled_keys(x, species, r_contact, most):
     N = species.shape[0]
     adjacency, degree, rounded = _order_criteria(pair_distances(x), species, r_contact)
     order = _key_order(species, degree, rounded)
-    # tie groups: runs of order[start[g]:start[g + 1]] agreeing on every criterion
-    start = [0]
+    # tie groups: runs of order[start[g]:start[g + 1]] agreeing on every criterion, g < groups
+    # (arrays rather than lists: numba's list methods cost a first run seconds)
+    start = np.empty(N + 1, dtype=np.int64)
+    start[0] = 0
+    groups = 0
     for a in range(1, N):
         i, j = order[a - 1], order[a]
         if species[i] != species[j] or degree[i] != degree[j] or rounded[i] != rounded[j]:
-            start.append(a)
-    start.append(N)
+            groups += 1
+            start[groups] = a
+    groups += 1
+    start[groups] = N
     count = 1
-    for g in range(len(start) - 1):
+    for g in range(groups):
         for k in range(2, start[g + 1] - start[g] + 1):
             count *= k
             if count > most:
                 return _key_in_order(adjacency, order).reshape(1, N * N)
     keys = np.empty((count, N * N), dtype=np.uint8)
-    permuted = order.copy()
+    permuted = np.empty(N, dtype=np.int64)
+    pool = np.empty(N, dtype=np.int64)
     for t in range(count):
         # t in mixed radix (group sizes' factorials), each digit a permutation in Lehmer code
         rest = t
-        for g in range(len(start) - 1):
+        for g in range(groups):
             a, b = start[g], start[g + 1]
             size = b - a
             radix = 1
@@ -192,12 +211,17 @@ def relabelled_keys(x, species, r_contact, most):
                 radix *= k
             code = rest % radix
             rest //= radix
-            pool = list(order[a:b])
+            for k in range(size):                 # the group's bubbles not yet placed: pool[:left]
+                pool[k] = order[a + k]
+            left = size
             for pos in range(size):
                 radix //= size - pos
                 pick = code // radix
                 code %= radix
-                permuted[a + pos] = pool.pop(pick)
+                permuted[a + pos] = pool[pick]
+                left -= 1
+                for k in range(pick, left):        # take pool[pick] out, keeping the rest in order
+                    pool[k] = pool[k + 1]
         key = _key_in_order(adjacency, permuted)
         for c in range(N * N):         # not keys[t] = key: see block_keys
             keys[t, c] = key[c]
@@ -210,10 +234,10 @@ def block_keys(xs, species, r_contact):
     fingerprints (M, N(N-1)/2)."""
     M = xs.shape[0]
     N = species.shape[0]
-    connected = np.zeros(M, dtype=np.bool_)
-    keys = np.zeros((M, N * N), dtype=np.uint8)
-    orders = np.zeros((M, N), dtype=np.int64)
-    fps = np.zeros((M, N * (N - 1) // 2))
+    connected = np.empty(M, dtype=np.bool_)
+    keys = np.empty((M, N * N), dtype=np.uint8)
+    orders = np.empty((M, N), dtype=np.int64)
+    fps = np.empty((M, N * (N - 1) // 2))
     for k in range(M):
         r = pair_distances(xs[k])
         c, key, order = graph_key(r, species, r_contact)

@@ -40,6 +40,22 @@ def key_hash(key):
     return np.int64(h)
 
 
+@njit(cache=True, inline="always")
+def first_at_least(values, v):
+    """The first position in sorted values (K,) holding v or more (K if none): np.searchsorted's
+    left side, written out (numba's np.searchsorted is several implementations to compile on a
+    first run)."""
+    low = 0
+    high = values.shape[0]
+    while low < high:
+        mid = (low + high) // 2
+        if values[mid] < v:
+            low = mid + 1
+        else:
+            high = mid
+    return low
+
+
 @njit(cache=True)
 def look_up(connected, gmax, gtol, key, fp, u, slot_hash, slot_keys, slot_cert, cand_start, cand_energy,
             cand_fp, cand_item, energy_tol, geometry_tol):
@@ -51,7 +67,7 @@ def look_up(connected, gmax, gtol, key, fp, u, slot_hash, slot_keys, slot_cert, 
     if not gmax < gtol:
         return NOT_CONVERGED
     h = key_hash(key)
-    s = np.searchsorted(slot_hash, h)
+    s = first_at_least(slot_hash, h)
     if s == slot_hash.shape[0] or slot_hash[s] != h:
         return MISS
     for t in range(key.shape[0]):

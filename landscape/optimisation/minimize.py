@@ -103,10 +103,17 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
     """
     M = MEMORY
     D = x0.shape[0]
-    S = np.zeros((M, D))
-    Y = np.zeros((M, D))
-    rho = np.zeros(M)
-    alpha_k = np.zeros(M)
+    # np.empty and explicit zeros: np.zeros's implementation is one more to compile on a first run
+    S = np.empty((M, D))
+    Y = np.empty((M, D))
+    rho = np.empty(M)
+    alpha_k = np.empty(M)
+    for k in range(M):
+        rho[k] = 0.0
+        alpha_k[k] = 0.0
+        for j in range(D):
+            S[k, j] = 0.0
+            Y[k, j] = 0.0
     x = x0.copy()
     g = np.empty(D)
     xn = np.empty(D)

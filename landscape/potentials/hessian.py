@@ -76,7 +76,10 @@ def hessian(x, species, sigma, eps, r_cut, m, n):
     """d2U/dx dx at x, shape (2N,); returns (2N, 2N).  Exponents as exponents.Exponent make
     m, n constants of the compiled kernel (as in energy._energy_gradient)."""
     N = species.shape[0]
-    H = np.zeros((2 * N, 2 * N))
+    H = np.empty((2 * N, 2 * N))
+    for a in range(2 * N):      # not np.zeros: one implementation less to compile on a first run
+        for b in range(2 * N):
+            H[a, b] = 0.0
     mh, nh, even = even_halves(m, n)
     A, B = lj_coefficients(m, n)
     _hessian_pairs(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, H)
