@@ -5,8 +5,10 @@ completeness check of every size) in a task of its own through the one parallel 
 (landscape.parallel: local processes or a Dask scheduler), in a private temporary folder on the
 worker; the task returns the finished file's bytes and the parent writes them to
 DIR/<Potential.name()>.h5 atomically.  So a killed sweep leaves only whole catalogues, the workers
-need no shared file system, and a rerun builds only the points whose file is missing.  With a
-quench sample (runs > 0) every composition of the point is sampled with the sweep's seed.
+need no shared file system, and a rerun builds only the points whose file is missing or holds
+part of the work (that file travels with its task and is extended, so what else it holds is
+kept; a file there that is not a readable catalogue stops the sweep, untouched).  With a quench
+sample (runs > 0) every composition of the point is sampled with the sweep's seed.
 
 The table (sweep_rows): one row per grid point and composition, with the counts by contact
 class and, for the gap composition (3S3L), the paper's peripheral gap delta = (D - dS) / dS of the
@@ -91,7 +93,8 @@ def point_path(folder: str, potential: Potential) -> str:
 
 
 def point_done(path: str, grid: SweepGrid) -> bool:
-    """The file holds every composition the grid asks for, each checked (and sampled when asked)."""
+    """The file holds every composition the grid asks for, each checked (and sampled when asked).
+    InputError if a file is there that is not a readable catalogue: the sweep never writes over it."""
     from enumerate.grow import planned
     from landscape.storage.hdf5 import read_catalog
 
@@ -99,8 +102,9 @@ def point_done(path: str, grid: SweepGrid) -> bool:
         return False
     try:
         catalog = read_catalog(path)
-    except InputError:
-        return False
+    except InputError as e:
+        raise InputError(f"{e}; the sweep would build its grid point in its place: move it away "
+                         "(or delete it) and run the sweep again") from None
     for key in planned(grid.nmax, list(grid.compositions) if grid.compositions else None):
         entry = catalog.entries.get(key)
         if entry is None or not entry.completeness:
@@ -116,8 +120,11 @@ def sample_name(grid: SweepGrid) -> str:
 
 @dataclass(frozen=True)
 class PointTask:
+    """One grid point to build; existing: the bytes of an incomplete catalogue of it already in the
+    sweep's folder (the build extends it, keeping whatever else it holds), or None."""
     potential: Potential
     grid: SweepGrid
+    existing: bytes | None = None
 
 
 def build_point(task: PointTask) -> bytes:
@@ -129,6 +136,9 @@ def build_point(task: PointTask) -> bytes:
     grid = task.grid
     with local_only(), tempfile.TemporaryDirectory(prefix="sweep-") as tmp:
         out = point_path(tmp, task.potential)
+        if task.existing is not None:
+            with open(out, "wb") as f:
+                f.write(task.existing)
         plan = plan_build(out, task.potential, grid.nmax, list(grid.compositions) if grid.compositions else None,
                           complete=True)
         build(plan, task.potential, HoppingSettings(), SurveySettings(), workers=1)
@@ -148,7 +158,7 @@ def _sample_every_composition(path: str, grid: SweepGrid) -> None:
     name = sample_name(grid)
     merges = []
     for key, entry in sorted(catalog.entries.items()):
-        if entry.clusters:
+        if entry.clusters and name not in entry.samples:
             sample = sample_quench(entry, catalog.potential, catalog.settings, grid.sample_runs, grid.seed, name,
                                    QuenchSettings(), 1)
             merges.append(merge_samples(path, key, {name: sample}, [c.certificate for c in entry.clusters]))
@@ -169,9 +179,12 @@ def pairs_taking_turns(points: list[Potential]) -> list[Potential]:
     return [p for _, _, p in sorted(ranked, key=lambda r: r[:2])]
 
 
-def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> tuple[list, list]:
-    """Build every grid point whose catalogue DIR lacks; returns (built, kept) lists of paths.
-    progress(path) is called as each point lands."""
+def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> tuple[list, list, list]:
+    """Build every grid point whose catalogue DIR lacks, or holds only in part (a sweep of a
+    smaller grid, or without the sample: that file is extended, not replaced); returns (built,
+    kept, extended) lists of paths, extended a part of built.  progress(path) is called as each
+    point lands.  InputError, before anything is built, if a point's file is not a readable
+    catalogue."""
     from landscape.parallel import stream_tasks
     from landscape.storage.atomic import atomic_file
 
@@ -180,9 +193,20 @@ def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> 
     os.makedirs(folder, exist_ok=True)
     points = grid.points()
     todo = pairs_taking_turns([p for p in points if not point_done(point_path(folder, p), grid)])
-    kept = [point_path(folder, p) for p in points if p not in todo]
+    building = set(todo)
+    kept = [point_path(folder, p) for p in points if p not in building]
     built = []
-    for potential, data in zip(todo, stream_tasks(build_point, [PointTask(p, grid) for p in todo], workers)):
+    extended = [point_path(folder, p) for p in todo if os.path.exists(point_path(folder, p))]
+    there = set(extended)
+
+    def task(p: Potential) -> PointTask:
+        path = point_path(folder, p)
+        if path not in there:
+            return PointTask(p, grid)
+        with open(path, "rb") as f:
+            return PointTask(p, grid, f.read())
+
+    for potential, data in zip(todo, stream_tasks(build_point, map(task, todo), workers)):
         path = point_path(folder, potential)
         with atomic_file(path) as tmp:
             with open(tmp, "wb") as f:
@@ -190,7 +214,7 @@ def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> 
         built.append(path)
         if progress is not None:
             progress(path)
-    return built, kept
+    return built, kept, extended
 
 
 @dataclass

@@ -117,6 +117,40 @@ def test_a_killed_sweep_builds_only_the_missing_points(default_sweep, capsys):
     assert open(os.path.join(default_sweep, "sweep.csv")).read() == table
 
 
+def test_an_unreadable_point_file_is_refused_in_one_line_and_left_alone(tmp_path, capsys):
+    folder = tmp_path / "s"
+    folder.mkdir()
+    grid = SweepGrid(potentials=((12, 6),), mixings=("jkr",), ratios=(1.4, 1.6), nmax=3)
+    mine = point_path(str(folder), grid.points()[1])
+    open(mine, "w").write("not a catalogue")
+    argv = ["sweep", "--out", str(folder), "--potentials", "12,6", "--mixing", "jkr", "--ratios", "1.4,1.6",
+            "--nmax", "3", "--quiet"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and mine in err[0] and "move it away" in err[0]
+    assert open(mine).read() == "not a catalogue" and sorted(os.listdir(folder)) == [os.path.basename(mine)]
+
+
+def test_a_point_file_holding_part_of_the_work_is_extended_keeping_what_it_held(tmp_path, capsys):
+    folder = str(tmp_path / "s")
+    argv = ["sweep", "--out", folder, "--potentials", "12,6", "--mixing", "jkr", "--ratios", "1.4", "--quiet"]
+    assert main(argv + ["--nmax", "4"]) == 0
+    path = point_path(folder, SweepGrid(potentials=((12, 6),), mixings=("jkr",), ratios=(1.4,)).points()[0])
+    assert main(["sample", path, "--composition", "2S2L", "--runs", "50", "--protocol", "quench", "--quiet"]) == 0
+    before = read_catalog(path)
+    names = set(before.entries[(2, 2)].samples)
+    capsys.readouterr()
+    assert main(argv + ["--nmax", "5"]) == 0
+    err = capsys.readouterr().err
+    assert "1 grid point file(s)" in err and "extended" in err
+    after = read_catalog(path)
+    assert set(after.entries[(2, 2)].samples) == names and names       # the user's sample is still there
+    assert all(sum(k) <= 5 for k in after.entries) and (3, 2) in after.entries and (2, 3) in after.entries
+    assert all(e.completeness for k, e in after.entries.items() if sum(k) >= 2)
+    for key, entry in before.entries.items():                          # and the clusters it held, unchanged
+        assert [c.certificate for c in after.entries[key].clusters] == [c.certificate for c in entry.clusters]
+
+
 def test_a_dask_scheduler_with_two_workers_gives_the_local_sweep(tmp_path, capsys):
     distributed = pytest.importorskip("distributed")
     from landscape.parallel import use_scheduler
