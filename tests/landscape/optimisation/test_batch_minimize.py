@@ -44,8 +44,10 @@ def test_a_rows_result_does_not_depend_on_its_partner():
             assert np.array_equal(a[k:k + 1], b)
 
 
+# (15,8): an odd exponent, so the square-root path of energy.pair_powers (and a pair whose kernels
+# the default sweep's test has compiled: each exponent pair compiles its own)
 @pytest.mark.parametrize("mn, pull, newton_from", [((12, 6), 0.02, 1e-6), ((12, 6), 0.0, 1e-6), ((30, 50), 0.02, 1e-6),
-                                                   ((7, 5), 0.02, 1e-6), ((12, 6), 0.02, 1e-2), ((30, 50), 0.0, 1e-2)])
+                                                   ((15, 8), 0.02, 1e-6), ((12, 6), 0.02, 1e-2), ((30, 50), 0.0, 1e-2)])
 def test_quench_batch_is_quench_row_for_row(mn, pull, newton_from):
     pot = Potential(*mn)
     species, starts = _starts(3, 3, 120, seed=3, side=4.0)
