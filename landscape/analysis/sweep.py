@@ -18,6 +18,7 @@ and its open form (that graph without the pair's contact) at every point where e
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import tempfile
@@ -179,6 +180,15 @@ def pairs_taking_turns(points: list[Potential]) -> list[Potential]:
     return [p for _, _, p in sorted(ranked, key=lambda r: r[:2])]
 
 
+def _digest(path: str) -> str | None:
+    """sha256 of the file at path (None if there is none)."""
+    try:
+        with open(path, "rb") as f:
+            return hashlib.sha256(f.read()).hexdigest()
+    except FileNotFoundError:
+        return None
+
+
 def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> tuple[list, list, list]:
     """Build every grid point whose catalogue DIR lacks, or holds only in part (a sweep of a
     smaller grid, or without the sample: that file is extended, not replaced); returns (built,
@@ -187,6 +197,7 @@ def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> 
     catalogue."""
     from landscape.parallel import stream_tasks
     from landscape.storage.atomic import atomic_file
+    from landscape.storage.updates import Conflict, locked, side_file
 
     if os.path.exists(folder) and not os.path.isdir(folder):
         raise InputError(f"--out {folder} exists and is not a folder: a sweep writes a folder of catalogues")
@@ -198,18 +209,31 @@ def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> 
     built = []
     extended = [point_path(folder, p) for p in todo if os.path.exists(point_path(folder, p))]
     there = set(extended)
+    sent: dict[str, str | None] = {}      # path -> digest of the file its task extends (None: no file)
 
     def task(p: Potential) -> PointTask:
         path = point_path(folder, p)
         if path not in there:
+            sent[path] = None
             return PointTask(p, grid)
         with open(path, "rb") as f:
-            return PointTask(p, grid, f.read())
+            existing = f.read()
+        sent[path] = hashlib.sha256(existing).hexdigest()
+        return PointTask(p, grid, existing)
 
     for potential, data in zip(todo, stream_tasks(build_point, map(task, todo), workers)):
         path = point_path(folder, potential)
-        with atomic_file(path) as tmp:
-            with open(tmp, "wb") as f:
+        with locked(path):
+            # another command may have written the point's file since its task was sent: then
+            # this result is kept beside it, not written over it
+            now = _digest(path)
+            if now != sent[path]:
+                side = side_file(path)
+                with atomic_file(side) as tmp, open(tmp, "wb") as f:
+                    f.write(data)
+                raise Conflict(f"{path} was {'changed' if sent[path] else 'written'} by another command while "
+                               f"the sweep built it; the sweep's result is kept in {side}")
+            with atomic_file(path) as tmp, open(tmp, "wb") as f:
                 f.write(data)
         built.append(path)
         if progress is not None:

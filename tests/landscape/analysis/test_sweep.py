@@ -151,6 +151,27 @@ def test_a_point_file_holding_part_of_the_work_is_extended_keeping_what_it_held(
         assert [c.certificate for c in after.entries[key].clusters] == [c.certificate for c in entry.clusters]
 
 
+def test_a_point_file_written_by_another_command_meanwhile_is_not_written_over(tmp_path, monkeypatch):
+    from landscape.analysis import sweep
+    from landscape.storage.updates import Conflict
+    folder = str(tmp_path / "s")
+    grid = SweepGrid(potentials=((12, 6),), mixings=("jkr",), ratios=(1.4,), nmax=3)
+    path = point_path(folder, grid.points()[0])
+    build = sweep.build_point
+
+    def build_while_another_command_writes(task):
+        data = build(task)
+        open(path, "w").write("another command's file")
+        return data
+
+    monkeypatch.setattr(sweep, "build_point", build_while_another_command_writes)
+    with pytest.raises(Conflict, match="kept in"):
+        sweep.run_sweep(grid, folder, workers=1)
+    assert open(path).read() == "another command's file"
+    side = [n for n in os.listdir(folder) if ".unmerged-" in n]
+    assert len(side) == 1 and (3, 0) in read_catalog(os.path.join(folder, side[0])).entries
+
+
 def test_a_dask_scheduler_with_two_workers_gives_the_local_sweep(tmp_path, capsys):
     distributed = pytest.importorskip("distributed")
     from landscape.parallel import use_scheduler
