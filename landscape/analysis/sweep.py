@@ -93,14 +93,15 @@ def point_path(folder: str, potential: Potential) -> str:
     return os.path.join(folder, potential.name() + ".h5")
 
 
-def point_done(path: str, grid: SweepGrid) -> bool:
-    """The file holds every composition the grid asks for, each checked (and sampled when asked).
-    InputError if a file is there that is not a readable catalogue: the sweep never writes over it."""
+def finished_catalog(path: str, grid: SweepGrid):
+    """The catalogue at path if it holds every composition the grid asks for, each checked (and
+    sampled when asked), else None (no file, or one holding part of the work).  InputError if a
+    file is there that is not a readable catalogue: the sweep never writes over it."""
     from enumerate.grow import planned
     from landscape.storage.hdf5 import read_catalog
 
     if not os.path.exists(path):
-        return False
+        return None
     try:
         catalog = read_catalog(path)
     except InputError as e:
@@ -109,10 +110,10 @@ def point_done(path: str, grid: SweepGrid) -> bool:
     for key in planned(grid.nmax, list(grid.compositions) if grid.compositions else None):
         entry = catalog.entries.get(key)
         if entry is None or not entry.completeness:
-            return False
+            return None
         if grid.sample_runs and sample_name(grid) not in entry.samples and entry.clusters:
-            return False
-    return True
+            return None
+    return catalog
 
 
 def sample_name(grid: SweepGrid) -> str:
@@ -189,12 +190,23 @@ def _digest(path: str) -> str | None:
         return None
 
 
-def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> tuple[list, list, list]:
+@dataclass
+class SweepRun:
+    """What run_sweep did: paths of the points built (extended: those of them whose file held part
+    of the work and was extended) and kept, and the kept points' catalogues as read (path ->
+    Catalog; sweep_rows takes them rather than reading each file again)."""
+
+    built: list
+    kept: list
+    extended: list
+    read: dict
+
+
+def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> SweepRun:
     """Build every grid point whose catalogue DIR lacks, or holds only in part (a sweep of a
-    smaller grid, or without the sample: that file is extended, not replaced); returns (built,
-    kept, extended) lists of paths, extended a part of built.  progress(path) is called as each
-    point lands.  InputError, before anything is built, if a point's file is not a readable
-    catalogue."""
+    smaller grid, or without the sample: that file is extended, not replaced).  progress(path)
+    is called as each point lands.  InputError, before anything is built, if a point's file is
+    not a readable catalogue."""
     from landscape.parallel import stream_tasks
     from landscape.storage.atomic import atomic_file
     from landscape.storage.updates import Conflict, locked, side_file
@@ -203,9 +215,13 @@ def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> 
         raise InputError(f"--out {folder} exists and is not a folder: a sweep writes a folder of catalogues")
     os.makedirs(folder, exist_ok=True)
     points = grid.points()
-    todo = pairs_taking_turns([p for p in points if not point_done(point_path(folder, p), grid)])
-    building = set(todo)
-    kept = [point_path(folder, p) for p in points if p not in building]
+    read = {}
+    for p in points:
+        catalog = finished_catalog(point_path(folder, p), grid)
+        if catalog is not None:
+            read[point_path(folder, p)] = catalog
+    todo = pairs_taking_turns([p for p in points if point_path(folder, p) not in read])
+    kept = [point_path(folder, p) for p in points if point_path(folder, p) in read]
     built = []
     extended = [point_path(folder, p) for p in todo if os.path.exists(point_path(folder, p))]
     there = set(extended)
@@ -238,7 +254,7 @@ def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> 
         built.append(path)
         if progress is not None:
             progress(path)
-    return built, kept, extended
+    return SweepRun(built, kept, extended, read)
 
 
 @dataclass
@@ -274,15 +290,18 @@ class SweepRow:
     delta_r_to_reference: list = field(default_factory=list)
 
 
-def sweep_rows(grid: SweepGrid, folder: str) -> list[SweepRow]:
-    """The table of a finished sweep (every point's file in `folder`)."""
+def sweep_rows(grid: SweepGrid, folder: str, read: dict | None = None) -> list[SweepRow]:
+    """The table of a finished sweep (every point's file in `folder`); read: path -> Catalog of
+    points already read (SweepRun.read), the others are read from their files."""
     from scipy.stats import spearmanr
 
     from landscape.storage.hdf5 import read_catalog
 
     from landscape.identity.distance import align
 
-    catalogs = {p: read_catalog(point_path(folder, p)) for p in grid.points()}
+    read = read or {}
+    catalogs = {p: read[point_path(folder, p)] if point_path(folder, p) in read else read_catalog(point_path(folder, p))
+                for p in grid.points()}
     gaps = _followed_gaps(grid, catalogs)
     nearest = min(grid.ratios, key=lambda r: (abs(r - REFERENCE_RATIO), r))
     rows = []

@@ -43,8 +43,8 @@ def run(args) -> int:
     points = grid.points()
     start = time.perf_counter()
     with progress_bar(args, len(points), "point", "sweep") as tick:
-        built, kept, extended = run_sweep(grid, args.out, workers(args),
-                                          progress=(lambda path: tick(1)) if tick else None)
+        done = run_sweep(grid, args.out, workers(args), progress=(lambda path: tick(1)) if tick else None)
+        built, kept, extended = done.built, done.kept, done.extended
         if tick:
             tick(len(kept))
     if kept:
@@ -53,7 +53,7 @@ def run(args) -> int:
     if extended:
         print(f"{len(extended)} grid point file(s) in {args.out} held part of the grid's work (another grid's "
               f"compositions, no check, or no sample): extended, keeping what they held", file=sys.stderr)
-    rows = sweep_rows(grid, args.out)
+    rows = sweep_rows(grid, args.out, done.read)
     csv_path, json_path = write_table(rows, grid, args.out)
     shown = [r for r in rows if r.composition == "3S3L"] or [r for r in rows if r.N == grid.nmax]
     print(format_table(["m,n", "mixing", "ratio", "composition", "total", "iso", "hyper", "hypo", "gap_closed",
