@@ -214,21 +214,21 @@ def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> 
     if os.path.exists(folder) and not os.path.isdir(folder):
         raise InputError(f"--out {folder} exists and is not a folder: a sweep writes a folder of catalogues")
     os.makedirs(folder, exist_ok=True)
-    points = grid.points()
+    paths = {p: point_path(folder, p) for p in grid.points()}
     read = {}
-    for p in points:
-        catalog = finished_catalog(point_path(folder, p), grid)
+    for path in paths.values():
+        catalog = finished_catalog(path, grid)
         if catalog is not None:
-            read[point_path(folder, p)] = catalog
-    todo = pairs_taking_turns([p for p in points if point_path(folder, p) not in read])
-    kept = [point_path(folder, p) for p in points if point_path(folder, p) in read]
+            read[path] = catalog
+    todo = pairs_taking_turns([p for p, path in paths.items() if path not in read])
+    kept = [path for path in paths.values() if path in read]
     built = []
-    extended = [point_path(folder, p) for p in todo if os.path.exists(point_path(folder, p))]
+    extended = [paths[p] for p in todo if os.path.exists(paths[p])]
     there = set(extended)
     sent: dict[str, str | None] = {}      # path -> digest of the file its task extends (None: no file)
 
     def task(p: Potential) -> PointTask:
-        path = point_path(folder, p)
+        path = paths[p]
         if path not in there:
             sent[path] = None
             return PointTask(p, grid)
@@ -238,7 +238,7 @@ def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> 
         return PointTask(p, grid, existing)
 
     for potential, data in zip(todo, stream_tasks(build_point, map(task, todo), workers)):
-        path = point_path(folder, potential)
+        path = paths[potential]
         with locked(path):
             # another command may have written the point's file since its task was sent: then
             # this result is kept beside it, not written over it
@@ -300,8 +300,8 @@ def sweep_rows(grid: SweepGrid, folder: str, read: dict | None = None) -> list[S
     from landscape.identity.distance import align
 
     read = read or {}
-    catalogs = {p: read[point_path(folder, p)] if point_path(folder, p) in read else read_catalog(point_path(folder, p))
-                for p in grid.points()}
+    paths = {p: point_path(folder, p) for p in grid.points()}
+    catalogs = {p: read[path] if path in read else read_catalog(path) for p, path in paths.items()}
     gaps = _followed_gaps(grid, catalogs)
     nearest = min(grid.ratios, key=lambda r: (abs(r - REFERENCE_RATIO), r))
     rows = []
