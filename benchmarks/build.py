@@ -80,8 +80,12 @@ def main():
     print(f"{'run':<22} {'wall s':>8} {'minimisations':>14} {'min/s':>9} {'cand/s':>9} {'peak MiB':>9}")
     for label, wall, mins, mps, cps, mem in rows:
         print(f"{label:<22} {wall:8.2f} {mins:14d} {mps:9.0f} {cps:9.0f} {mem:9.0f}")
+    warm = min(wall for label, wall, *_ in rows[1:3])
+    print(f"first build / warm build: {rows[0][1] / warm:.2f}x")
     for label, wall in zip(("connect first", "connect warm"), connects):
         print(f"{label:<22} {wall:8.2f}")
+    if connects:
+        print(f"first connect / warm connect: {connects[0] / connects[1]:.2f}x")
 
 
 if __name__ == "__main__":

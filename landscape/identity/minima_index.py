@@ -17,9 +17,14 @@ import numpy as np
 def fingerprint(positions: np.ndarray, species: np.ndarray) -> np.ndarray:
     """Sorted pair distances per species-pair type (SS, SL, LL): invariant under rigid
     motions, mirror images and relabelling.  positions (N, 2), species (N,) -> (N(N-1)/2,)."""
-    from landscape.identity.graph_keys import fingerprint_of, pair_distances   # numba: loaded when first needed
-    return fingerprint_of(pair_distances(np.ascontiguousarray(positions, dtype=np.float64).ravel()),
-                          np.asarray(species, dtype=np.int64))
+    from landscape.identity.graph_keys import block_keys   # numba: loaded when first needed
+    # a block of one: the kernel that gives a classifier its fingerprints, so the same bits, and
+    # one kernel less to compile on a first run (the contact distances only matter to the keys)
+    x = np.ascontiguousarray(positions, dtype=np.float64).reshape(1, -1)
+    return block_keys(x, np.asarray(species, dtype=np.int64), _NO_CONTACTS)[3][0]
+
+
+_NO_CONTACTS = np.zeros((2, 2))
 
 
 def fingerprint_of_minimum(minimum) -> np.ndarray:

@@ -20,7 +20,7 @@ from landscape.model.records import Cluster, CompositionEntry
 from landscape.identity.contacts import contact_matrix, is_connected
 from landscape.identity.labels import canonical_form, certificate
 from landscape.identity.minima_index import MinimaIndex, same_minimum
-from landscape.optimisation.minimize import minimize
+from landscape.optimisation.minimize import minimize_stepwise
 from landscape.potentials.pair import Potential
 from landscape.settings import GrowthSettings, MinimiserSettings
 from landscape.optimisation.stability import STABLE, assess
@@ -39,7 +39,7 @@ def cluster_from_minimum(x: np.ndarray, u: float, gmax: float, species: np.ndarr
 
 def relax(x0: np.ndarray, species: np.ndarray, potential: Potential, settings: MinimiserSettings):
     """Minimise x0, shape (2N,), and judge it.  Returns (verdict, Cluster or None)."""
-    x, u, gmax, _, _ = minimize(x0, species, *potential.tables(), settings.gradient_tol, settings.max_iterations,
+    x, u, gmax, _, _ = minimize_stepwise(x0, species, *potential.tables(), settings.gradient_tol, settings.max_iterations,
                                 settings.max_step, settings.newton_from)
     return judge(x, u, gmax, species, potential, settings)
 
@@ -69,7 +69,7 @@ class Relaxer:
     def __call__(self, x0: np.ndarray):
         from landscape.identity.graph_keys import block_keys
         m = self.settings.minimiser
-        x, u, gmax, _, _ = minimize(x0, self.species, *self.potential.tables(), m.gradient_tol, m.max_iterations,
+        x, u, gmax, _, _ = minimize_stepwise(x0, self.species, *self.potential.tables(), m.gradient_tol, m.max_iterations,
                                     m.max_step, m.newton_from)
         if not gmax < m.gradient_tol:
             return judge(x, u, gmax, self.species, self.potential, m)

@@ -14,11 +14,16 @@ The truncated potential jumps at r_cut.  A line search refuses a step that
 pulls a pair outward across r_cut (the energy jumps up), so the minimiser can
 stall on that step with a clearly non-zero gradient: the returned status then
 says STALLED, and the gradient test of stability.py rejects the point.
+
+The kernels are compiled with error_model="numpy": each of their divisions is guarded (a
+step against its positive cap, a curvature pair against sy > 1e-20, a pivot against its
+margin), so Python's zero-division checks would never fire, and they cost compile and run
+time.  Callers in Python use minimize_stepwise; kernels call minimize.
 """
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, types
 
 from landscape.potentials.energy import centroid, energy_gradient_pulled
 from landscape.potentials.hessian import hessian
@@ -93,7 +98,7 @@ def second_loop_step(S, Y, rho, alpha, idx, d):
         d[j] += c * S[idx, j]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0.0):
     """L-BFGS (memory MEMORY) until max|grad| < gtol.
 
@@ -114,7 +119,9 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
         for j in range(D):
             S[k, j] = 0.0
             Y[k, j] = 0.0
-    x = x0.copy()
+    x = np.empty(D)
+    for j in range(D):      # not x0.copy(): numba's array copy is one more implementation to compile
+        x[j] = x0[j]
     g = np.empty(D)
     xn = np.empty(D)
     gn = np.empty(D)
@@ -208,7 +215,7 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
     return x, u, max_abs(g), it, status
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def projected_newton_step(H, g, x, p, A, rot):
     """Newton step p = -(H + c P)^-1 g with P the projector on the three rigid-body
     modes (two translations, rotation about the centroid) and c the largest
@@ -269,9 +276,47 @@ def projected_newton_step(H, g, x, p, A, rot):
     return True
 
 
+# LAPACK's dsyevd (scipy's, through numba's helper library): what numba's np.linalg.eigh calls,
+# without the checks and copies around it that cost a first run (an empty numba cache) about
+# 0.7 s of compilation.  Arguments: kind 'd', jobz 'V', uplo 'L', n, a (n x n, Fortran order;
+# eigenvectors on return), lda, w (n,); returns LAPACK's info.
+_dsyevd = types.ExternalFunction("numba_ez_xxxevd", types.intc(
+    types.char, types.char, types.char, types.intp, types.CPointer(types.float64), types.intp,
+    types.CPointer(types.float64)))
+
+
+@njit(cache=True, error_model="numpy")
+def absolute_eigen_step(H, g, p):
+    """p (D,) = -sum_k (v_k.g)/|lambda_k| v_k over the modes of H (D, D) with
+    |lambda_k| > 1e-10 max|lambda|: the Newton step with every curvature made positive.
+    The eigenpairs are np.linalg.eigh's, bit for bit.  No step (p = 0) where H is not finite
+    or LAPACK fails: the caller's line search then stops (STALLED)."""
+    D = g.shape[0]
+    for j in range(D):
+        p[j] = 0.0
+    V = np.empty((D, D))          # V[k] is the k-th eigenvector: H in Fortran order, then LAPACK's output
+    for a in range(D):
+        for b in range(D):
+            if not np.isfinite(H[a, b]):
+                return
+            V[a, b] = H[b, a]
+    w = np.empty(D)
+    if _dsyevd(100, 86, 76, D, V.ctypes, D, w.ctypes) != 0:
+        return
+    lam_max = max(abs(w[0]), abs(w[-1]))
+    for k in range(D):
+        if abs(w[k]) > 1e-10 * lam_max:
+            c = 0.0
+            for j in range(D):
+                c += V[k, j] * g[j]
+            c /= abs(w[k])
+            for j in range(D):
+                p[j] -= c * V[k, j]
+
+
 # inlined into finish_minimize, as that into its callers: one compiled unit less on a first run
 # (each unit compiles again everything it calls)
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
     """Modified Newton on the exact Hessian: step -sum_k (v_k.g)/|lambda_k| v_k over
     the non-trivial modes (|lambda| > 1e-10 lambda_max; the rigid-body modes are
@@ -281,7 +326,9 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
     its end and a saddle is left along its negative mode.
     Returns (x, U, max|grad|, iterations, status)."""
     D = x0.shape[0]
-    x = x0.copy()
+    x = np.empty(D)
+    for j in range(D):      # not x0.copy(), as in lbfgs
+        x[j] = x0[j]
     g = np.empty(D)
     gn = np.empty(D)
     xn = np.empty(D)
@@ -300,18 +347,7 @@ def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step
         H = hessian(x, species, sigma, eps, r_cut, m, n)
         if not projected_newton_step(H, g, x, p, work, rot):
             # not positive definite off the rigid-body modes: the |lambda| step
-            w, V = np.linalg.eigh(H)
-            lam_max = max(abs(w[0]), abs(w[-1]))
-            for j in range(D):
-                p[j] = 0.0
-            for k in range(D):
-                if abs(w[k]) > 1e-10 * lam_max:
-                    c = 0.0
-                    for j in range(D):
-                        c += V[j, k] * g[j]
-                    c /= abs(w[k])
-                    for j in range(D):
-                        p[j] -= c * V[j, k]
+            absolute_eigen_step(H, g, p)
         biggest = biggest_step(p)
         if biggest > max_step:
             for j in range(D):
@@ -354,6 +390,18 @@ def minimize(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, new
     over again (to 1e-6), up to three rounds.  Returns (x, U, max|grad|, iterations, status)."""
     x, u, gmax, it, status = lbfgs(x0, species, sigma, eps, r_cut, m, n, max(gtol, newton_from), max_iter, max_step)
     return finish_minimize(x, u, gmax, it, status, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step)
+
+
+def minimize_stepwise(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, newton_from):
+    """`minimize` for a caller in Python, with the same arguments and the same results bit for
+    bit: the same steps, with finish_minimize's rounds run by the interpreter, each calling the
+    compiled lbfgs or newton_polish.  Why: numba links a callee's code into each caller and
+    optimises it again there, so compiling `minimize` costs lbfgs and newton_polish over again;
+    this needs only those two, which compile side by side on a first run (landscape.optimisation
+    .warmup).  Kernels (basin hopping's quench, the batch minimisers) call `minimize` itself."""
+    x, u, gmax, it, status = lbfgs(x0, species, sigma, eps, r_cut, m, n, max(gtol, newton_from), max_iter, max_step)
+    return finish_minimize.py_func(x, u, gmax, it, status, species, sigma, eps, r_cut, m, n, gtol, max_iter,
+                                   max_step)
 
 
 @njit(cache=True, inline="always")

@@ -18,6 +18,7 @@ import importlib
 from typing import Callable
 
 import numpy as np
+from numba import njit
 
 from landscape.parallel import Pool
 from landscape.potentials.pair import Potential
@@ -76,30 +77,28 @@ def _lbfgs(potential: Potential) -> None:
     lbfgs(x, species, *potential.tables(), m.gradient_tol, m.max_iterations, m.max_step)
 
 
-@group("hessian", ("landscape.potentials.hessian:hessian", "landscape.optimisation.minimize:projected_newton_step"))
-def _hessian(potential: Potential) -> None:
-    from landscape.optimisation.minimize import projected_newton_step
+@group("newton", ("landscape.potentials.hessian:hessian", "landscape.optimisation.minimize:newton_polish"))
+def _newton(potential: Potential) -> None:
+    """Newton polish (and the Hessian it builds) for minimize_stepwise."""
+    from landscape.optimisation.minimize import absolute_eigen_step, newton_polish, projected_newton_step
     from landscape.potentials.hessian import hessian
     x, species = dimer_configuration(potential)
+    # what newton_polish calls first, energy_gradient_pulled last: a worker beside "lbfgs" then
+    # finds that one in numba's cache, compiled there
     H = hessian(x, species, *potential.tables())
     D = x.shape[0]
     projected_newton_step(H, np.zeros(D), x, np.empty(D), np.empty((D, D)), np.empty(D))
+    absolute_eigen_step(H, np.zeros(D), np.empty(D))
+    m = MinimiserSettings()
+    newton_polish(x, species, *potential.tables(), m.gradient_tol, 100, m.max_step)
 
 
-@group("minimize", ("landscape.optimisation.minimize:minimize",))
-def _minimize(potential: Potential) -> None:
-    from landscape.optimisation.classify import relax
-    x, species = dimer_configuration(potential)
-    relax(x, species, potential, MinimiserSettings())
-
-
-@group("keys", ("landscape.identity.graph_keys:block_keys", "landscape.identity.graph_keys:fingerprint_of"))
+@group("keys", ("landscape.identity.graph_keys:block_keys", "landscape.identity.graph_keys:fingerprints_within"))
 def _keys(potential: Potential) -> None:
-    from landscape.identity.graph_keys import block_keys
-    from landscape.identity.minima_index import fingerprint
+    from landscape.identity.graph_keys import block_keys, fingerprints_within
     x, species = dimer_configuration(potential)
-    block_keys(x[None, :], species, potential.r_inflection)
-    fingerprint(x.reshape(2, 2), species)
+    fps = block_keys(x[None, :], species, potential.r_inflection)[3]
+    fingerprints_within(fps[0], fps[0], 1e-6)
 
 
 @group("look-up", ("landscape.identity.graph_keys:relabelled_keys", "landscape.identity.known_minima:look_up_block"))
@@ -118,30 +117,45 @@ def _look_up(potential: Potential) -> None:
     classifier.classify(x, u, 0.0, species)
 
 
-# the minimiser's chain: L-BFGS and the Hessian side by side, then minimize (which links both)
-# beside the classifier's keys.  Not the look-up: growth's workers compile it in their first
+# L-BFGS beside Newton polish, then the classifier's keys.  Not the look-up: growth's workers compile it in their first
 # tasks, side by side (benchmarks/build.py: a stage of its own makes a first build 4 s slower)
-MINIMISER = (("lbfgs", "hessian"), ("minimize", "keys"))
+MINIMISER = (("lbfgs", "newton", "keys"),)
 
 
-def _run_group(task: tuple[str, Potential]) -> None:
-    name, potential = task
-    GROUPS[name](potential)
+def _run_lane(task: tuple[tuple[str, ...], Potential]) -> None:
+    names, potential = task
+    for name in names:
+        GROUPS[name](potential)
+
+
+def _start_compiler() -> None:
+    """Set up numba's compiler in this process (about 0.3 s, paid by the first compilation in a
+    process): done before the pool's workers fork, they inherit it rather than each paying it."""
+    njit(lambda: 0)()
 
 
 def compile_ahead(pool: Pool, potential: Potential, stages=MINIMISER) -> None:
-    """Run the warm-up groups of each stage that numba's cache lacks in pool's workers, one group
-    per worker, a stage after the one before (a stage with one such group: in this process).
+    """Run the warm-up groups that numba's cache lacks, a stage after the one before.  A stage's
+    entries run side by side: the last in this process, the others in pool's workers.  An entry
+    is a group's name or a lane, a tuple of names run in turn.  With two cores, three entries
+    keep both busy to the end of the stage where two unequal ones would leave one idle.
     Nothing to gain (and nothing done) with one worker or a Dask scheduler (whose workers are
     other machines with caches of their own)."""
     if pool.workers <= 1 or pool.scheduler is not None:
         return
     # with a warm cache, nothing: workers forked now would each load every kernel from the cache,
     # where those forked later inherit them from the parent
-    stages = [[name for name in stage if not all(cached(_kernel(p), potential) for p in PROBES[name])]
+    def missing(names):
+        return tuple(name for name in names if not all(cached(_kernel(p), potential) for p in PROBES[name]))
+    stages = [[lane for lane in (missing((entry,) if isinstance(entry, str) else entry) for entry in stage) if lane]
               for stage in stages]
+    if not any(stages):
+        return
+    _start_compiler()
     for stage in stages:
-        if len(stage) > 1:
-            list(pool.map(_run_group, [(name, potential) for name in stage], chunksize=1))
-        elif stage:
-            _run_group((stage[0], potential))
+        if not stage:
+            continue
+        *others, own = stage
+        results = pool.map(_run_lane, [(lane, potential) for lane in others], chunksize=1)
+        _run_lane((own, potential))
+        list(results)

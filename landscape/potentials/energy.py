@@ -22,48 +22,6 @@ def lj_coefficients(m, n):
 
 
 @njit(cache=True, inline="always")
-def powers(q, m, n):
-    """(q^m, q^n); integer exponents (the usual case) by repeated multiplication, which is
-    several times faster than the general pow()."""
-    mi = int(m)
-    ni = int(n)
-    if mi == m and ni == n:
-        return q**mi, q**ni
-    return q**m, q**n
-
-
-@njit(cache=True, inline="always")
-def even_powers(q2, mh, nh):
-    """(q2^mh, q2^nh) for non-negative integer mh, nh: numba's binary exponentiation (the
-    same multiplications in the same order, so the same bits as q2**mh, q2**nh) with the
-    squarings q2, q2^2, q2^4, ... shared by the two powers."""
-    a = q2
-    rm = 1.0
-    rn = 1.0
-    em = mh
-    en = nh
-    while em != 0 or en != 0:
-        if em & 1:
-            rm *= a
-        if en & 1:
-            rn *= a
-        em >>= 1
-        en >>= 1
-        if em != 0 or en != 0:
-            a *= a
-    return rm, rn
-
-
-@njit(cache=True, inline="always")
-def pair_powers(q2, m, n, mh, nh, even):
-    """((sigma/r)^m, (sigma/r)^n) from q2 = (sigma/r)^2: even_powers(q2, m/2, n/2) for even
-    integer exponents (even, mh, nh from even_halves), else powers of sqrt(q2)."""
-    if even:
-        return even_powers(q2, mh, nh)
-    return powers(np.sqrt(q2), m, n)
-
-
-@njit(cache=True, inline="always")
 def even_halves(m, n):
     """(m/2, n/2, True) for even integer exponents, else (0, 0, False)."""
     mi = int(m)
@@ -73,18 +31,86 @@ def even_halves(m, n):
     return 0, 0, False
 
 
+@njit(cache=True, inline="always")
+def pair_powers(q2, m, n, mh, nh, even):
+    """((sigma/r)^m, (sigma/r)^n) from q2 = (sigma/r)^2.
+
+    Even integer exponents (even, mh = m/2, nh = n/2 from even_halves): q2^mh and q2^nh by
+    numba's binary exponentiation (the same multiplications in the same order, so the same bits
+    as q2**mh, q2**nh), the squarings q2, q2^2, q2^4, ... shared by the two powers; with mh, nh
+    constants of the kernel (exponents.Exponent) the compiler unrolls the loop.  Otherwise
+    powers of q = sqrt(q2): repeated multiplication for integer exponents, several times faster
+    than the general pow().  One helper, not three: each inlined function costs a first run
+    (an empty numba cache) a tenth of a second or more per kernel that inlines it."""
+    if even:
+        a = q2
+        rm = 1.0
+        rn = 1.0
+        em = mh
+        en = nh
+        while em != 0 or en != 0:
+            if em & 1:
+                rm *= a
+            if en & 1:
+                rn *= a
+            em >>= 1
+            en >>= 1
+            if em != 0 or en != 0:
+                a *= a
+        return rm, rn
+    q = np.sqrt(q2)
+    mi = int(m)
+    ni = int(n)
+    if mi == m and ni == n:
+        return q**mi, q**ni
+    return q**m, q**n
+
+
 @njit(cache=True)
 def energy(x, species, sigma, eps, r_cut, m, n):
     """U(x), a float."""
     return energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, 0.0, np.empty(x.shape[0]))
 
 
-@njit(cache=True, inline="always")
-def _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g):
-    """The pair loop of energy_gradient.  With constant mh, nh (exponents as
-    exponents.Exponent) the compiler unrolls even_powers (the same multiplications, so the
-    same bits).  sigma^2 and r_cut^2 are squared per pair rather than kept in (2, 2) tables:
-    two small arrays allocated per call cost as much as the 28 pairs of N = 8."""
+@njit(cache=True)
+def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
+    """U(x); writes dU/dx into g, shape (2N,): energy_gradient_pulled without the pull."""
+    return energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, 0.0, g)
+
+
+@njit(cache=True)
+def centroid(x):
+    """(x_c, y_c) of flat coordinates x, shape (2N,)."""
+    N = x.shape[0] // 2
+    cx = 0.0
+    cy = 0.0
+    for i in range(N):
+        cx += x[2 * i]
+        cy += x[2 * i + 1]
+    return cx / N, cy / N
+
+
+# error_model="numpy": a division by r^2 = 0 (two bubbles on one spot) gives inf or NaN, which the
+# minimisers treat as any non-finite energy, rather than raising; without the check on every
+# division the kernel is faster (benchmarks/energy.py: 3S3L 120 ns a call against 128)
+@njit(cache=True, error_model="numpy")
+def energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, pull, g):
+    """U(x) + (pull/2) sum_i |x_i - centroid|^2; writes its gradient into g, shape (2N,).
+
+    The harmonic pull is a sampling aid only (it draws bubbles of a very short-ranged
+    potential together); pull = 0 gives plain U and dU/dx.
+
+    Works on r^2 only: with even integer exponents the pair loop needs no square root and no
+    general pow().  With m, n passed as exponents.Exponent (Potential.tables() does), they are
+    constants of the compiled kernel: the powers unroll (25 % faster than a loop over the
+    exponent's bits) and A, B fold (otherwise two pow() calls per call).  sigma^2 and r_cut^2
+    are squared per pair rather than kept in (2, 2) tables: two small arrays allocated per call
+    cost as much as the 28 pairs of N = 8.  The loop is written out here, not in inlined
+    helpers: each inlined function costs a first run (an empty numba cache) a tenth of a
+    second or more, and every first run compiles this kernel.
+    """
+    mh, nh, even = even_halves(m, n)
+    A, B = lj_coefficients(m, n)
     N = species.shape[0]
     mA = -m * A
     nB = n * B
@@ -105,7 +131,9 @@ def _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g):
             dy = yi - x[2 * j + 1]
             r2 = dx * dx + dy * dy
             rc = r_cut[a, b]
-            if r2 < rc * rc:
+            # "not >=" rather than "<": a NaN distance counts as within the cutoff, so a NaN
+            # coordinate makes U NaN instead of silently dropping its pairs
+            if not r2 >= rc * rc:
                 s = sigma[a, b]
                 q2 = (s * s) / r2
                 qm, qn = pair_powers(q2, m, n, mh, nh, even)
@@ -118,61 +146,23 @@ def _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g):
                 g[2 * j + 1] -= f * dy
         g[2 * i] = gx
         g[2 * i + 1] = gy
+    if pull == 0.0:
+        return u
+    cx, cy = centroid(x)
+    for i in range(N):
+        dx = x[2 * i] - cx
+        dy = x[2 * i + 1] - cy
+        u += 0.5 * pull * (dx * dx + dy * dy)
+        g[2 * i] += pull * dx
+        g[2 * i + 1] += pull * dy
     return u
 
 
 @njit(cache=True, inline="always")
-def _energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
-    """U(x); writes dU/dx into g, shape (2N,).  Works on r^2 only: with even integer
-    exponents the pair loop needs no square root and no general pow().  With m, n passed
-    as exponents.Exponent (Potential.tables() does), they are constants of the compiled
-    kernel: the powers unroll (25 % faster than a loop over the exponent's bits) and A, B
-    fold (otherwise two pow() calls per call)."""
-    mh, nh, even = even_halves(m, n)
-    A, B = lj_coefficients(m, n)
-    return _pair_sum(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, g)
-
-
-@njit(cache=True)
-def energy_gradient(x, species, sigma, eps, r_cut, m, n, g):
-    """U(x); writes dU/dx into g, shape (2N,) (the pair loop of _energy_gradient, inlined:
-    through a call to energy_gradient_pulled a 3S3L evaluation takes 185 ns instead of 126,
-    benchmarks/energy.py).  Kernels that evaluate once per step rather than in a tight loop
-    take energy_gradient_pulled with pull 0, which L-BFGS compiles anyway."""
-    return _energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
-
-
-@njit(cache=True)
-def centroid(x):
-    """(x_c, y_c) of flat coordinates x, shape (2N,)."""
-    N = x.shape[0] // 2
-    cx = 0.0
-    cy = 0.0
-    for i in range(N):
-        cx += x[2 * i]
-        cy += x[2 * i + 1]
-    return cx / N, cy / N
-
-
-@njit(cache=True)
-def energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, pull, g):
-    """U(x) + (pull/2) sum_i |x_i - centroid|^2; writes its gradient into g.
-
-    The harmonic pull is a sampling aid only (it draws bubbles of a very
-    short-ranged potential together); pull = 0 gives plain U.
-    """
-    # _energy_gradient inlined: one call per evaluation rather than two (a numba call passing
-    # arrays costs tens of ns, a fifth of an N = 6 evaluation)
-    u = _energy_gradient(x, species, sigma, eps, r_cut, m, n, g)
-    if pull == 0.0:
-        return u
-    return _add_pull(x, pull, u, g)
-
-
-@njit(cache=True, inline="always")
 def _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, ga, gb):
-    """_pair_sum for two configurations of one species vector at once: (U_a, U_b), gradients
-    into ga, gb.  Each configuration gets exactly _pair_sum's operations in _pair_sum's order
+    """energy_gradient_pulled's pair loop for two configurations of one species vector at once:
+    (U_a, U_b), gradients into ga, gb.  Each configuration gets exactly that loop's operations
+    in its order
     (so the same bits); the two independent chains of additions interleave, which a single
     chain's latency leaves the processor room for."""
     N = species.shape[0]
@@ -206,7 +196,7 @@ def _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, 
             dyb = yib - xb[2 * j + 1]
             r2a = dxa * dxa + dya * dya
             r2b = dxb * dxb + dyb * dyb
-            if r2a < c2:
+            if not r2a >= c2:          # NaN within: as energy_gradient_pulled
                 q2 = s2 / r2a
                 qm, qn = pair_powers(q2, m, n, mh, nh, even)
                 ua += e * (A * qm - B * qn)
@@ -215,7 +205,7 @@ def _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, 
                 gya += f * dya
                 ga[2 * j] -= f * dxa
                 ga[2 * j + 1] -= f * dya
-            if r2b < c2:
+            if not r2b >= c2:
                 q2 = s2 / r2b
                 qm, qn = pair_powers(q2, m, n, mh, nh, even)
                 ub += e * (A * qm - B * qn)
@@ -233,7 +223,8 @@ def _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, 
 
 @njit(cache=True, inline="always")
 def _add_pull(x, pull, u, g):
-    """u + (pull/2) sum_i |x_i - centroid|^2, its gradient added into g."""
+    """u + (pull/2) sum_i |x_i - centroid|^2, its gradient added into g (as in
+    energy_gradient_pulled)."""
     N = x.shape[0] // 2
     cx, cy = centroid(x)
     for i in range(N):

@@ -17,11 +17,18 @@ from numba import njit
 from landscape.potentials.energy import even_halves, lj_coefficients, pair_powers
 
 
-@njit(cache=True, inline="always")
-def _hessian_pairs(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, H):
-    """Adds every pair's blocks to H (zeroed by the caller).  Inlined with literal
-    exponents where hessian knows them, as energy._pair_sum."""
+@njit(cache=True, error_model="numpy")   # as energy_gradient_pulled: no check on each division
+def hessian(x, species, sigma, eps, r_cut, m, n):
+    """d2U/dx dx at x, shape (2N,); returns (2N, 2N).  Exponents as exponents.Exponent make
+    m, n constants of the compiled kernel, and the pair loop is written out rather than in an
+    inlined helper, both as in energy.energy_gradient_pulled."""
     N = species.shape[0]
+    H = np.empty((2 * N, 2 * N))
+    for a in range(2 * N):      # not np.zeros: one implementation less to compile on a first run
+        for b in range(2 * N):
+            H[a, b] = 0.0
+    mh, nh, even = even_halves(m, n)
+    A, B = lj_coefficients(m, n)
     mA = -m * A
     nB = n * B
     mmA = m * (m + 1.0) * A
@@ -39,7 +46,7 @@ def _hessian_pairs(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, H):
             dy = yi - x[2 * j + 1]
             r2 = dx * dx + dy * dy
             rc = r_cut[a, b]
-            if not r2 < rc * rc:
+            if r2 >= rc * rc:            # NaN within, as in energy_gradient_pulled
                 continue
             s = sigma[a, b]
             q2 = (s * s) / r2
@@ -69,18 +76,4 @@ def _hessian_pairs(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, H):
         H[2 * i, 2 * i + 1] += hxy
         H[2 * i + 1, 2 * i] += hxy
         H[2 * i + 1, 2 * i + 1] += hyy
-
-
-@njit(cache=True)
-def hessian(x, species, sigma, eps, r_cut, m, n):
-    """d2U/dx dx at x, shape (2N,); returns (2N, 2N).  Exponents as exponents.Exponent make
-    m, n constants of the compiled kernel (as in energy._energy_gradient)."""
-    N = species.shape[0]
-    H = np.empty((2 * N, 2 * N))
-    for a in range(2 * N):      # not np.zeros: one implementation less to compile on a first run
-        for b in range(2 * N):
-            H[a, b] = 0.0
-    mh, nh, even = even_halves(m, n)
-    A, B = lj_coefficients(m, n)
-    _hessian_pairs(x, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, H)
     return H

@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from landscape.potentials.energy import centroid, energy_gradient, energy_gradient_pulled
+from landscape.potentials.energy import centroid, energy_gradient_pulled
 from landscape.potentials.hessian import hessian
 from landscape.optimisation.minimize import max_abs, biggest_step
 
@@ -207,7 +207,7 @@ def nudged_elastic_band(path, species, sigma, eps, r_cut, m, n, k_spring, iterat
     top = 1
     for it in range(iterations):
         for a in range(M):
-            energies[a] = energy_gradient(path[a], species, sigma, eps, r_cut, m, n, g)
+            energies[a] = energy_gradient_pulled(path[a], species, sigma, eps, r_cut, m, n, 0.0, g)
             forces[a] = -g
         top = 1
         for a in range(2, M - 1):

@@ -30,7 +30,7 @@ from landscape.identity.contacts import contact_matrix
 from landscape.identity.labels import canonical_form
 from landscape.model.records import FRAGMENTED, MINIMUM, MISSING, UNSTABLE, End, TransitionState
 from landscape.optimisation.classify import KNOWN, NEW, Classifier
-from landscape.optimisation.minimize import minimize
+from landscape.optimisation.minimize import minimize_stepwise
 from landscape.optimisation.warmup import dimer_configuration, group
 from landscape.potentials.energy import energy, gradient
 from landscape.potentials.hessian import hessian
@@ -51,7 +51,7 @@ def hessian_index(x: np.ndarray, species: np.ndarray, potential, zero_tol: float
 
 def _descend(x, direction, step, classifier, species, max_step):
     m = classifier.minimiser
-    y, u, gmax, _, _ = minimize(x + step * direction, species, *classifier.potential.tables(), m.gradient_tol,
+    y, u, gmax, _, _ = minimize_stepwise(x + step * direction, species, *classifier.potential.tables(), m.gradient_tol,
                                 m.max_iterations, max_step, m.newton_from)
     return y, classifier.classify(y, u, gmax, species)
 

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from landscape.optimisation.minimize import CONVERGED, minimize
+from landscape.optimisation.minimize import CONVERGED, absolute_eigen_step, minimize, minimize_stepwise
 from landscape.potentials.pair import Potential
 from landscape.optimisation.stability import assess
 
@@ -78,3 +78,78 @@ def test_newton_from_1e_2_reaches_the_minimum_of_the_catalogues_minimiser(mn):
     assert both.sum() >= 0.98 * len(starts)
     # a start on the edge of two basins may end in the other one; no more than 1 % do
     assert np.count_nonzero(both & ~same) <= 0.01 * both.sum()
+
+
+@pytest.mark.parametrize("mn", [(12, 6), (30, 50)])
+def test_minimize_stepwise_gives_minimize_bit_for_bit(mn):
+    # the interpreter runs finish_minimize's rounds between the compiled stages; nothing else changes
+    pot = Potential(*mn)
+    species = np.array([0, 0, 0, 1, 1, 1, 1], dtype=np.int64)
+    starts = np.random.default_rng(11).uniform(0.0, 2.5, (300, 14))
+    for x0 in starts:
+        a = minimize(x0, species, *pot.tables(), 1e-10, 10000, 0.1, 1e-6)
+        b = minimize_stepwise(x0, species, *pot.tables(), 1e-10, 10000, 0.1, 1e-6)
+        assert a[0].tobytes() == b[0].tobytes()
+        assert (a[1], a[2], a[3], a[4]) == (b[1], b[2], b[3], b[4])
+
+
+def test_absolute_eigen_step_is_minus_the_inverse_absolute_hessian_on_g(rng):
+    A = rng.normal(size=(8, 8))
+    H = A + A.T                                   # indefinite
+    w, V = np.linalg.eigh(H)
+    g = rng.normal(size=8)
+    p = np.empty(8)
+    absolute_eigen_step(H, g, p)
+    assert np.allclose(p, -V @ ((V.T @ g) / np.abs(w)), rtol=1e-10, atol=1e-12)
+    # a mode with |lambda| below 1e-10 lambda_max (a rigid-body mode) is left out
+    H0 = V @ np.diag(np.r_[0.0, w[1:]]) @ V.T
+    absolute_eigen_step(H0, g, p)
+    kept = V[:, 1:]
+    assert np.allclose(p, -kept @ ((kept.T @ g) / np.abs(w[1:])), rtol=1e-8, atol=1e-10)
+
+
+def test_absolute_eigen_step_has_the_bits_of_numbas_eigh(rng):
+    # it calls the LAPACK routine np.linalg.eigh calls (through numba's helper library), so the
+    # step is the one an eigh-based step gives, to the last bit
+    from numba import njit
+
+    @njit
+    def with_eigh(H, g, p):
+        w, V = np.linalg.eigh(H)
+        lam_max = max(abs(w[0]), abs(w[-1]))
+        for j in range(g.shape[0]):
+            p[j] = 0.0
+        for k in range(g.shape[0]):
+            if abs(w[k]) > 1e-10 * lam_max:
+                c = 0.0
+                for j in range(g.shape[0]):
+                    c += V[j, k] * g[j]
+                c /= abs(w[k])
+                for j in range(g.shape[0]):
+                    p[j] -= c * V[j, k]
+
+    for D in (4, 6, 14, 22):
+        for _ in range(25):
+            A = rng.normal(size=(D, D))
+            H, g = A + A.T, rng.normal(size=D)
+            H[:3, :3] = 0.0                      # soft modes, as the rigid-body ones
+            p, q = np.empty(D), np.empty(D)
+            absolute_eigen_step(H, g, p)
+            with_eigh(H, g, q)
+            assert p.tobytes() == q.tobytes()
+
+
+def test_absolute_eigen_step_of_a_non_finite_hessian_is_no_step():
+    H = np.eye(4)
+    H[0, 1] = H[1, 0] = np.inf
+    p = np.full(4, 7.0)
+    absolute_eigen_step(H, np.ones(4), p)
+    assert np.all(p == 0.0)
+
+
+def test_two_bubbles_on_one_spot_give_no_minimum_and_no_exception():
+    pot = Potential(12, 6)
+    species = np.array([0, 1, 1], dtype=np.int64)
+    x0 = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0])
+    x, u, gmax, _, status = minimize_stepwise(x0, species, *pot.tables(), 1e-10, 1000, 0.1, 1e-6)
+    assert status != CONVERGED and not gmax < 1e-10

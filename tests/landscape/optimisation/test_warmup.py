@@ -57,17 +57,30 @@ def test_the_groups_compile_what_growth_and_connect_use(tmp_path):
 
 def test_only_the_groups_the_cache_lacks_run(monkeypatch):
     potential = Potential(12, 6)
-    for name in ("lbfgs", "hessian"):
+    for name in ("lbfgs", "newton"):
         warmup.GROUPS[name](potential)           # compiled (or loaded): in the cache from now on
     ran = []
     monkeypatch.setitem(warmup.GROUPS, "stub", lambda p: ran.append(p))
     monkeypatch.setitem(warmup.PROBES, "stub", (f"{__name__}:_never_compiled",))
     with Pool(2) as pool:
-        warmup.compile_ahead(pool, potential, (("lbfgs", "hessian"), ("stub",)))
+        warmup.compile_ahead(pool, potential, (("lbfgs", "newton"), ("stub",)))
     assert ran == [potential]                    # the one group lacking: run here, not in a worker
     assert warmup.cached(warmup._kernel("landscape.optimisation.minimize:lbfgs"), potential)
     assert not warmup.cached(_never_compiled, potential)
     assert not warmup.cached(warmup._kernel("landscape.optimisation.minimize:lbfgs"), Potential(13, 7))
+
+
+def test_a_lane_runs_its_groups_in_turn_and_skips_the_cached(monkeypatch):
+    potential = Potential(12, 6)
+    warmup.GROUPS["lbfgs"](potential)
+    ran = []
+    for name in ("first", "second"):
+        monkeypatch.setitem(warmup.GROUPS, name, lambda p, name=name: ran.append(name))
+        monkeypatch.setitem(warmup.PROBES, name, (f"{__name__}:_never_compiled",))
+    monkeypatch.setitem(warmup.GROUPS, "lbfgs", lambda p: ran.append("lbfgs"))
+    with Pool(2) as pool:
+        warmup.compile_ahead(pool, potential, ((("second", "lbfgs", "first"),),))
+    assert ran == ["second", "first"]            # one lane, the last entry of its stage: here
 
 
 def test_one_worker_compiles_nothing_ahead(monkeypatch):

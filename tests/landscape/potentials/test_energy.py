@@ -4,7 +4,7 @@ import itertools
 import numpy as np
 import pytest
 
-from landscape.potentials.energy import energy, energy_gradient, gradient
+from landscape.potentials.energy import energy, energy_gradient, energy_gradient_pulled, gradient
 from landscape.potentials.hessian import hessian
 from landscape.potentials.pair import Potential
 
@@ -63,6 +63,14 @@ def test_energy_gradient_returns_energy(rng):
     x, species = spread_configuration(pot, rng)
     g = np.empty_like(x)
     assert energy_gradient(x, species, *pot.tables(), g) == pytest.approx(energy(x, species, *pot.tables()), rel=1e-14)
+
+
+def test_bubbles_on_one_spot_give_a_non_finite_energy_not_an_exception():
+    pot = Potential(12, 6)
+    x = np.array([0.0, 0.0, 0.0, 0.0, 1.2, 0.0])
+    g = np.empty(6)
+    u = energy_gradient_pulled(x, np.array([0, 1, 1]), *pot.tables(), 0.0, g)
+    assert not np.isfinite(u)
 
 
 @pytest.mark.parametrize("mn", POTENTIALS)
