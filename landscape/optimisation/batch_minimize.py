@@ -126,7 +126,8 @@ def lbfgs_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_st
                         break
                     job[lane] = following
                     following += 1
-                    x[lane] = starts[job[lane]]
+                    for j in range(D):      # element by element: a row copy compiles numba's shape-error path
+                        x[lane, j] = starts[job[lane], j]
                     u[lane] = energy_gradient_pulled(x[lane], species, sigma, eps, r_cut, m, n, pull, g[lane])
                     stored[lane] = 0
                     head[lane] = 0
@@ -141,7 +142,8 @@ def lbfgs_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_st
                         break
                     status[job[lane]] = CONVERGED
                 k = job[lane]
-                xs[k] = x[lane]
+                for j in range(D):
+                    xs[k, j] = x[lane, j]
                 us[k] = u[lane]
                 gs[k] = max_abs(g[lane])
                 its[k] = it[lane]
@@ -206,7 +208,8 @@ def lbfgs_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_st
                 if escapes[lane] > MAX_ESCAPES or not (big > 0.0 and np.isfinite(big)):
                     k = job[lane]
                     status[k] = STALLED
-                    xs[k] = x[lane]
+                    for j in range(D):
+                        xs[k, j] = x[lane, j]
                     us[k] = u[lane]
                     gs[k] = max_abs(g[lane])
                     its[k] = it[lane]
@@ -251,6 +254,8 @@ def quench_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_s
     xs, us, gs, its, status = lbfgs_batch(xs, species, sigma, eps, r_cut, m, n, max(gtol, newton_from), max_iter,
                                           max_step, 0.0)
     for k in range(xs.shape[0]):
-        xs[k], us[k], gs[k], _, status[k] = finish_minimize(xs[k], us[k], gs[k], its[k], status[k], species, sigma,
-                                                            eps, r_cut, m, n, gtol, max_iter, max_step)
+        x, us[k], gs[k], _, status[k] = finish_minimize(xs[k], us[k], gs[k], its[k], status[k], species, sigma,
+                                                        eps, r_cut, m, n, gtol, max_iter, max_step)
+        for j in range(x.shape[0]):     # not xs[k] = x: as in lbfgs_batch
+            xs[k, j] = x[j]
     return xs, us, gs, status
