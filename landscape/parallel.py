@@ -141,6 +141,11 @@ class Pool:
             chunksize = max(1, len(tasks) // 32)
         return self._pool().map(fn, tasks, chunksize=chunksize)
 
+    def submit(self, fn: Callable, task):
+        """fn(task) in a local worker, started now (map is lazy for a single task, which it runs in
+        this process); the returned future's result() waits for it."""
+        return self._pool().submit(fn, task)
+
     def imap(self, fn: Callable, tasks: Iterable, chunksize: int = 1) -> Iterator:
         """fn(task) for every task, in task order, taking tasks from the iterable only as workers
         free up: at most a few chunks per worker are in flight, so neither the tasks nor the results

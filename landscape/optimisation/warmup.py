@@ -117,6 +117,19 @@ def _look_up(potential: Potential) -> None:
     classifier.classify(x, u, 0.0, species)
 
 
+@group("quench", ("landscape.optimisation.batch_minimize:quench_batch",))
+def _quench(potential: Potential) -> None:
+    """A classifier's block quench: quench_batch and the two-lane L-BFGS it calls."""
+    from landscape.optimisation.batch_minimize import quench_batch
+    x, species = dimer_configuration(potential)
+    m = MinimiserSettings()
+    quench_batch(x[None, :], species, *potential.tables(), m.gradient_tol, m.max_iterations, m.max_step, 0.02,
+                 m.newton_from)
+
+
+# a quench sample: the block quench beside the catalogue look-up
+QUENCH_SAMPLE = (("quench", "look-up"),)
+
 # L-BFGS beside Newton polish, then the classifier's keys.  Not the look-up: growth's workers compile it in their first
 # tasks, side by side (benchmarks/build.py: a stage of its own makes a first build 4 s slower)
 MINIMISER = (("lbfgs", "newton", "keys"),)
@@ -156,6 +169,7 @@ def compile_ahead(pool: Pool, potential: Potential, stages=MINIMISER) -> None:
         if not stage:
             continue
         *others, own = stage
-        results = pool.map(_run_lane, [(lane, potential) for lane in others], chunksize=1)
+        started = [pool.submit(_run_lane, (lane, potential)) for lane in others]
         _run_lane((own, potential))
-        list(results)
+        for future in started:
+            future.result()

@@ -26,7 +26,8 @@ from landscape.optimisation.classify import FRAGMENTED, KNOWN, NEW, Classifier
 from landscape.model.records import CompositionEntry, Sample
 from landscape.model.composition import species_array
 from landscape.errors import InputError
-from landscape.parallel import stream_tasks
+from landscape.optimisation.warmup import QUENCH_SAMPLE, compile_ahead
+from landscape.parallel import Pool, stream_tasks
 from landscape.potentials.pair import Potential
 from landscape.settings import MIN_CLASSIFIED, GrowthSettings, HoppingSettings, QuenchSettings, check_seed, child_rng
 
@@ -152,10 +153,12 @@ def sample_quench(entry: CompositionEntry, potential: Potential, settings: Growt
     species = species_array(entry.n_s, entry.n_l)
     tasks = quench_blocks(classifier, species, runs, seed, quench)
     total = Tally(len(entry.clusters))
-    tallies = stream_tasks(quench_block, tasks, workers,
-                           progress=(lambda t: progress(BLOCK)) if progress else None)
-    for tally in tallies:
-        total.merge(tally)
+    with Pool(workers) as pool:
+        compile_ahead(pool, potential, QUENCH_SAMPLE)     # a first run: the kernels compile side by side
+        tallies = stream_tasks(quench_block, tasks, workers,
+                               progress=(lambda t: progress(BLOCK)) if progress else None)
+        for tally in tallies:
+            total.merge(tally)
     parameters = {"packing": quench.packing, "box_side": box_side(species, potential, quench.packing),
                   "pull": quench.pull,
                   "pull_rule": "harmonic pull to the centroid during a first descent, off for the tight minimisation",

@@ -11,18 +11,21 @@ from landscape.optimisation import warmup
 from landscape.parallel import Pool
 from landscape.potentials.pair import Potential
 
-# In a fresh process with an empty numba cache: compile_ahead (the groups in two workers, with the
-# command's compiling line on), then a small build and connect with one worker, in this process.  The work must compile nothing more (else the warm-up compiled other
-# specialisations than the commands use, and a first run would compile again, kernel after kernel).
+# In a fresh process with an empty numba cache: compile_ahead (the groups in two workers and this
+# process, with the command's compiling line on), then a small build, connect and quench sample
+# with one worker, in this process.  The work must compile nothing more (else the warm-up compiled
+# other specialisations than the commands use, and a first run would compile again, kernel after
+# kernel).
 _CHECK = """
 from numba.core import event
-from landscape.optimisation.warmup import MINIMISER, compile_ahead
+from landscape.optimisation.warmup import MINIMISER, QUENCH_SAMPLE, compile_ahead
 from landscape.parallel import Pool
 from landscape.transitions.search import CONNECT
 from landscape.potentials.pair import Potential
 from landscape.settings import ConnectSettings
 from enumerate.grow import grow
 from landscape.transitions.connect import connect
+from landscape.sampling.quench import sample_quench
 
 compiled = []
 class Record(event.Listener):
@@ -38,16 +41,17 @@ cli._announce_compiling()               # as a computing command does
 cli._announcing["active"] = True
 potential = Potential(12, 6)
 with Pool(2) as pool:                   # as a first run does: each group in a worker
-    compile_ahead(pool, potential, MINIMISER + CONNECT)
+    compile_ahead(pool, potential, MINIMISER + CONNECT + QUENCH_SAMPLE)
 cli._announcing["active"] = False
 event.register("numba:compile", Record())
 catalog = grow(potential, nmax=4, workers=1)
 connect(catalog, [catalog.entries[(2, 2)], catalog.entries[(1, 3)]], ConnectSettings(), workers=1)
+sample_quench(catalog.entries[(2, 2)], potential, catalog.settings, 40, 1, "first", workers=1)
 print(sorted(set(compiled)))
 """
 
 
-def test_the_groups_compile_what_growth_and_connect_use(tmp_path):
+def test_the_groups_compile_what_growth_connect_and_a_sample_use(tmp_path):
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "numba"))
     done = subprocess.run([sys.executable, "-c", _CHECK], env=env, capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "[]", done.stdout
@@ -81,6 +85,25 @@ def test_a_lane_runs_its_groups_in_turn_and_skips_the_cached(monkeypatch):
     with Pool(2) as pool:
         warmup.compile_ahead(pool, potential, ((("second", "lbfgs", "first"),),))
     assert ran == ["second", "first"]            # one lane, the last entry of its stage: here
+
+
+def _write_pid(folder):
+    def group(potential):
+        (folder / str(os.getpid())).touch()
+    return group
+
+
+def test_two_entries_run_side_by_side_one_in_a_worker(monkeypatch, tmp_path):
+    # the last entry of a stage runs here, the others in workers, started before it
+    for name in ("elsewhere", "here"):
+        (tmp_path / name).mkdir()
+        monkeypatch.setitem(warmup.GROUPS, name, _write_pid(tmp_path / name))
+        monkeypatch.setitem(warmup.PROBES, name, (f"{__name__}:_never_compiled",))
+    with Pool(2) as pool:
+        warmup.compile_ahead(pool, Potential(12, 6), (("elsewhere", "here"),))
+    assert [p.name for p in (tmp_path / "here").iterdir()] == [str(os.getpid())]
+    elsewhere = [p.name for p in (tmp_path / "elsewhere").iterdir()]
+    assert len(elsewhere) == 1 and elsewhere[0] != str(os.getpid())
 
 
 def test_one_worker_compiles_nothing_ahead(monkeypatch):
