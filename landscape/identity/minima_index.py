@@ -14,6 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 
+_NO_CONTACTS = np.zeros((2, 2))     # fingerprint's contact distances: unused by the fingerprint
+
+
 def fingerprint(positions: np.ndarray, species: np.ndarray) -> np.ndarray:
     """Sorted pair distances per species-pair type (SS, SL, LL): invariant under rigid
     motions, mirror images and relabelling.  positions (N, 2), species (N,) -> (N(N-1)/2,)."""
@@ -22,9 +25,6 @@ def fingerprint(positions: np.ndarray, species: np.ndarray) -> np.ndarray:
     # one kernel less to compile on a first run (the contact distances only matter to the keys)
     x = np.ascontiguousarray(positions, dtype=np.float64).reshape(1, -1)
     return block_keys(x, np.asarray(species, dtype=np.int64), _NO_CONTACTS)[3][0]
-
-
-_NO_CONTACTS = np.zeros((2, 2))
 
 
 def fingerprint_of_minimum(minimum) -> np.ndarray:

@@ -4,10 +4,11 @@ On a first run (an empty numba cache) a command spends most of its time compilin
 kernel after another in one process.  Kernels that do not call one another can compile at
 the same time in different workers; numba's cache then hands each compiled kernel to every
 process that needs it (a kernel calling one compiled elsewhere loads it from the cache and
-links it in).  `compile_ahead` runs named groups of warm-up calls, stage by stage, one group
-per worker: a group compiles its kernels by calling them on a dimer, with the argument types
-the command's own calls have; a group whose kernels numba's cache already holds is skipped.
-Nothing computed here is kept; results never depend on it.
+links it in).  `compile_ahead` runs named groups of warm-up calls, stage by stage, a stage's
+entries side by side (in the workers and in the command's own process): a group compiles its
+kernels by calling them on a dimer, with the argument types the command's own calls have; a
+group whose kernels numba's cache already holds is skipped.  Nothing computed here is kept;
+results never depend on it.
 
 Groups here are the minimiser's and the classifier's; other layers add their own
 (landscape.transitions.search, for connect).
@@ -130,8 +131,9 @@ def _quench(potential: Potential) -> None:
 # a quench sample: the block quench beside the catalogue look-up
 QUENCH_SAMPLE = (("quench", "look-up"),)
 
-# L-BFGS beside Newton polish, then the classifier's keys.  Not the look-up: growth's workers compile it in their first
-# tasks, side by side (benchmarks/build.py: a stage of its own makes a first build 4 s slower)
+# a build: L-BFGS, Newton polish and the classifier's keys side by side.  Not the look-up: growth's
+# workers compile it in their first tasks, side by side (benchmarks/build.py: a stage of its own
+# made a first build 4 s slower)
 MINIMISER = (("lbfgs", "newton", "keys"),)
 
 
