@@ -148,14 +148,7 @@ def energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, pull, g):
         g[2 * i + 1] = gy
     if pull == 0.0:
         return u
-    cx, cy = centroid(x)
-    for i in range(N):
-        dx = x[2 * i] - cx
-        dy = x[2 * i + 1] - cy
-        u += 0.5 * pull * (dx * dx + dy * dy)
-        g[2 * i] += pull * dx
-        g[2 * i + 1] += pull * dy
-    return u
+    return _add_pull(x, pull, u, g)
 
 
 @njit(cache=True, inline="always")
@@ -223,8 +216,7 @@ def _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, 
 
 @njit(cache=True, inline="always")
 def _add_pull(x, pull, u, g):
-    """u + (pull/2) sum_i |x_i - centroid|^2, its gradient added into g (as in
-    energy_gradient_pulled)."""
+    """u + (pull/2) sum_i |x_i - centroid|^2, its gradient added into g."""
     N = x.shape[0] // 2
     cx, cy = centroid(x)
     for i in range(N):

@@ -99,14 +99,14 @@ def closest_pair(positions: np.ndarray) -> tuple[int, int, float]:
 
 def _read_csv(path: str, scale: float):
     species, xy = [], []
-    for number, parts in csv_rows(path):
+    for row, (number, parts) in enumerate(csv_rows(path)):
         if len(parts) != 3:
             raise InputError(f"{path}:{number}: expected 'species,x,y', got {','.join(parts)!r}")
         xy_row = _floats(path, number, parts[1:])
         if xy_row is None:
-            if not species:
-                continue  # header
-            raise InputError(f"{path}:{number}: coordinates must be numbers")
+            if row == 0:
+                continue  # the header: only the first row may be one
+            raise InputError(f"{path}:{number}: coordinates must be numbers, got {parts[1]!r}, {parts[2]!r}")
         x, y = xy_row
         species.append(_species_code(path, number, parts[0]))
         xy.append((x, y))

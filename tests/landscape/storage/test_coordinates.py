@@ -64,3 +64,12 @@ def test_bubbles_close_but_apart_are_read(tmp_path):
     assert positions[2, 0] == 1e-8 and list(species) == [0, 1, 0, 1]
     i, j, r2 = closest_pair(positions)
     assert (i, j) == (0, 2) and r2 == 1e-8 * 1e-8
+
+
+def test_a_row_of_non_numbers_after_the_header_is_refused_by_line(tmp_path):
+    # only the first row may be a header: a file of unreadable numbers says where, rather than
+    # that it holds fewer than two bubbles
+    path = tmp_path / "c.csv"
+    path.write_text("species,x,y\nS,np.float64(0.5),0\nL,1,0\nS,0,1\n")
+    with pytest.raises(InputError, match=r"c.csv:2: coordinates must be numbers"):
+        read_coordinates(str(path))
