@@ -278,8 +278,10 @@ def projected_newton_step(H, g, x, p, A, rot):
 
 # LAPACK's dsyevd (scipy's, through numba's helper library): what numba's np.linalg.eigh calls,
 # without the checks and copies around it that cost a first run (an empty numba cache) about
-# 0.7 s of compilation.  Arguments: kind 'd', jobz 'V', uplo 'L', n, a (n x n, Fortran order;
-# eigenvectors on return), lda, w (n,); returns LAPACK's info.
+# 0.6 s of compilation.  Arguments: kind 'd', jobz 'V', uplo 'L', n, a (n x n, Fortran order;
+# eigenvectors on return), lda, w (n,); returns LAPACK's info.  The helper's name is numba's,
+# not public API: should a numba release rename it, the kernel fails to compile, loudly, and
+# tests/landscape/optimisation/test_minimize.py compares the step with np.linalg.eigh's.
 _dsyevd = types.ExternalFunction("numba_ez_xxxevd", types.intc(
     types.char, types.char, types.char, types.intp, types.CPointer(types.float64), types.intp,
     types.CPointer(types.float64)))
