@@ -73,7 +73,7 @@ class Relaxer:
                                     m.max_step, m.newton_from)
         if not gmax < m.gradient_tol:
             return judge(x, u, gmax, self.species, self.potential, m)
-        _, keys, _, fps = block_keys(x[None, :], self.species, self.potential.r_inflection)
+        _, keys, _, fps, _ = block_keys(x[None, :], self.species, self.potential.r_inflection)
         known = self._judged.setdefault(keys[0].tobytes(), [])
         for energy, fp, result in known:
             if same_minimum(energy, fp, u, fps[0], self.settings.energy_tol, self.settings.geometry_tol):
@@ -237,7 +237,7 @@ class Classifier:
         judged MS once is not judged again.)"""
         from landscape.identity.graph_keys import block_keys
         species = np.asarray(species, dtype=np.int64)
-        connected, keys, orders, fps = block_keys(np.ascontiguousarray(xs, dtype=np.float64), species,
+        connected, keys, orders, fps, _ = block_keys(np.ascontiguousarray(xs, dtype=np.float64), species,
                                                   self.potential.r_inflection)
         known = self.known()
         found = known.look_up_block(connected, np.asarray(gs, dtype=np.float64), self.gradient_tol, keys, fps,

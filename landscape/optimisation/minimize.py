@@ -215,7 +215,7 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
     return x, u, max_abs(g), it, status
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def projected_newton_step(H, g, x, p, A, rot):
     """Newton step p = -(H + c P)^-1 g with P the projector on the three rigid-body
     modes (two translations, rotation about the centroid) and c the largest
@@ -287,7 +287,7 @@ _dsyevd = types.ExternalFunction("numba_ez_xxxevd", types.intc(
     types.CPointer(types.float64)))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def absolute_eigen_step(H, g, p):
     """p (D,) = -sum_k (v_k.g)/|lambda_k| v_k over the modes of H (D, D) with
     |lambda_k| > 1e-10 max|lambda|: the Newton step with every curvature made positive.

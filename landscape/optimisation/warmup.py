@@ -78,18 +78,21 @@ def _lbfgs(potential: Potential) -> None:
     lbfgs(x, species, *potential.tables(), m.gradient_tol, m.max_iterations, m.max_step)
 
 
-@group("newton", ("landscape.potentials.hessian:hessian", "landscape.optimisation.minimize:newton_polish"))
-def _newton(potential: Potential) -> None:
-    """Newton polish (and the Hessian it builds) for minimize_stepwise."""
-    from landscape.optimisation.minimize import absolute_eigen_step, newton_polish, projected_newton_step
+@group("hessian", ("landscape.potentials.hessian:hessian",))
+def _hessian(potential: Potential) -> None:
+    """The Hessian: newton_polish's, and the MS test's (called from Python)."""
     from landscape.potentials.hessian import hessian
     x, species = dimer_configuration(potential)
-    # what newton_polish calls first, energy_gradient_pulled last: a worker beside "lbfgs" then
-    # finds that one in numba's cache, compiled there
-    H = hessian(x, species, *potential.tables())
-    D = x.shape[0]
-    projected_newton_step(H, np.zeros(D), x, np.empty(D), np.empty((D, D)), np.empty(D))
-    absolute_eigen_step(H, np.zeros(D), np.empty(D))
+    hessian(x, species, *potential.tables())
+
+
+@group("newton", ("landscape.optimisation.minimize:newton_polish",))
+def _newton(potential: Potential) -> None:
+    """Newton polish for minimize_stepwise (its Cholesky and eigen steps inlined into it; the
+    Hessian and energy_gradient_pulled it calls are linked in, from numba's cache where
+    another lane has compiled them)."""
+    from landscape.optimisation.minimize import newton_polish
+    x, species = dimer_configuration(potential)
     m = MinimiserSettings()
     newton_polish(x, species, *potential.tables(), m.gradient_tol, 100, m.max_step)
 
@@ -131,10 +134,13 @@ def _quench(potential: Potential) -> None:
 # a quench sample: the block quench beside the catalogue look-up
 QUENCH_SAMPLE = (("quench", "look-up"),)
 
-# a build: L-BFGS, Newton polish and the classifier's keys side by side.  Not the look-up: growth's
-# workers compile it in their first tasks, side by side (benchmarks/build.py: a stage of its own
-# made a first build 4 s slower)
-MINIMISER = (("lbfgs", "newton", "keys"),)
+# a build: L-BFGS (with energy_gradient_pulled), the classifier's keys, then Newton polish, and
+# the Hessian, side by side.  Newton polish links in the Hessian and energy_gradient_pulled: after
+# the keys, both are in numba's cache, compiled by the other two lanes (it would compile them
+# again if it came first).  Three lanes on two cores keep both busy to the end.  Not the look-up:
+# growth's workers compile it in their first tasks, side by side (benchmarks/build.py: a stage of
+# its own made a first build 4 s slower)
+MINIMISER = (("lbfgs", ("keys", "newton"), "hessian"),)
 
 
 def _run_lane(task: tuple[tuple[str, ...], Potential]) -> None:

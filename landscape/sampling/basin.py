@@ -22,7 +22,7 @@ from numba import njit
 from landscape.identity import known_minima
 from landscape.optimisation.classify import FRAGMENTED, KNOWN, UNSTABLE, Classifier
 from landscape.model.records import CompositionEntry
-from landscape.identity.graph_keys import fingerprint_of, graph_key, pair_distances
+from landscape.identity.graph_keys import block_keys
 from landscape.identity.known_minima import look_up
 from landscape.identity.minima_index import MinimaIndex
 from landscape.optimisation.minimize import quench
@@ -76,9 +76,8 @@ def hop_until_miss(x, u, current, step, rng, species, sigma, eps, r_cut, m, n, g
         else:
             y += rng.normal(0.0, step_size, y.shape)
         y, uy, gy, _ = quench(y, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull, newton_from)
-        r = pair_distances(y)
-        connected, key, _ = graph_key(r, species, r_contact)
-        code = look_up(connected, gy, gtol, key, fingerprint_of(r, species) if connected else np.empty(0), uy,
+        connected, keys, _, fps, _ = block_keys(y.reshape((1, y.shape[0])), species, r_contact)
+        code = look_up(connected[0], gy, gtol, keys[0], fps[0] if connected[0] else np.empty(0), uy,
                        slot_hash, slot_keys, slot_cert, cand_start, cand_energy, cand_fp, cand_item, energy_tol,
                        geometry_tol)
         if code == known_minima.MISS:

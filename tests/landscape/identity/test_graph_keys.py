@@ -3,19 +3,20 @@ import numpy as np
 import pytest
 
 from landscape.optimisation.batch_minimize import quench_batch
-from landscape.identity.graph_keys import block_keys, fingerprint_of, graph_key, pair_distances, relabelled_keys
+from landscape.identity.graph_keys import block_keys, relabelled_keys
 from landscape.identity.labels import certificate
 from landscape.potentials.pair import Potential
 
 
 def _reference(x, species, r_contact):
-    """(connected, key, order, fingerprint) the numpy way."""
+    """(connected, key, order, fingerprint, ties) the numpy way."""
     N = species.size
     p = x.reshape(N, 2)
     r = np.sqrt(((p[:, None, :] - p[None, :, :]) ** 2).sum(-1))
     adjacency = (r < r_contact[species[:, None], species[None, :]]) & ~np.eye(N, dtype=bool)
     total = np.where(np.eye(N, dtype=bool), 0.0, r).sum(1)
-    rounded = np.round(total * 1e6).astype(np.int64)
+    with np.errstate(invalid="ignore"):       # a NaN sum: numba's cast gives the same integer
+        rounded = np.round(total * 1e6).astype(np.int64)
     order = np.lexsort((np.arange(N), rounded, adjacency.sum(1), species))
     seen, frontier = {0}, [0]
     while frontier:
@@ -27,7 +28,21 @@ def _reference(x, species, r_contact):
     iu, ju = np.triu_indices(N, 1)
     kinds = species[iu] + species[ju]
     fingerprint = np.concatenate([np.sort(r[iu, ju][kinds == k]) for k in range(3)])
-    return len(seen) == N, adjacency[np.ix_(order, order)].astype(np.uint8).ravel(), order, fingerprint
+    criteria = np.stack([species, adjacency.sum(1), rounded])[:, order]
+    ties = np.concatenate([[False], (criteria[:, 1:] == criteria[:, :-1]).all(0)])
+    return len(seen) == N, adjacency[np.ix_(order, order)].astype(np.uint8).ravel(), order, fingerprint, ties
+
+
+def _assert_numpys(xs, species, r_contact):
+    connected, keys, orders, fps, ties = block_keys(xs, species, r_contact)
+    for k, x in enumerate(xs):
+        c, key, order, fp, tie = _reference(x, species, r_contact)
+        assert connected[k] == c
+        assert np.array_equal(orders[k], order)
+        assert np.array_equal(keys[k], key)
+        assert np.array_equal(fps[k], fp, equal_nan=True)
+        assert np.array_equal(ties[k], tie)
+    return connected
 
 
 def _configurations(potential, species, runs, seed):
@@ -45,26 +60,29 @@ def test_keys_orders_fingerprints_are_numpys(n_s, n_l):
     potential = Potential()
     species = np.array([0] * n_s + [1] * n_l, dtype=np.int64)
     xs = _configurations(potential, species, 200, seed=n_s * 10 + n_l)
-    connected, keys, orders, fps = block_keys(xs, species, potential.r_inflection)
-    for k, x in enumerate(xs):
-        c, key, order, fp = _reference(x, species, potential.r_inflection)
-        assert connected[k] == c
-        assert np.array_equal(orders[k], order)
-        assert np.array_equal(keys[k], key)
-        assert np.array_equal(fps[k], fp)
+    connected = _assert_numpys(xs, species, potential.r_inflection)
     assert connected.any() and not connected.all()
 
 
 def test_a_fingerprint_sorts_nan_last_as_numpy_does():
-    species = np.array([0, 0, 1, 1], dtype=np.int64)
-    x = np.random.default_rng(1).uniform(0, 2, 8)
-    r = pair_distances(x)
-    r[0, 2] = r[2, 0] = np.nan
-    r[1, 3] = r[3, 1] = np.nan
-    iu, ju = np.triu_indices(4, 1)
-    kinds = species[iu] + species[ju]
-    expected = np.concatenate([np.sort(r[iu, ju][kinds == k]) for k in range(3)])
-    assert np.array_equal(fingerprint_of(r, species), expected, equal_nan=True)
+    species = np.array([0, 0, 1, 1, 1], dtype=np.int64)
+    x = np.random.default_rng(1).uniform(0, 2, 10)
+    x[2] = np.nan          # bubble 1: every distance to it NaN
+    _assert_numpys(x[None, :], species, Potential().r_inflection)
+    assert np.isnan(block_keys(x[None, :], species, Potential().r_inflection)[3]).sum() == 4
+
+
+def test_ties_and_key_order_on_lattices_as_numpy_does():
+    """The hand-written sorts (cheap to compile) give numpy's stable lexsort and np.sort exactly, also
+    where many bubbles tie: random pieces of a square lattice in contact, N = 2 to 11, both species."""
+    rng = np.random.default_rng(5)
+    r_contact = Potential().r_inflection
+    sites = np.array([[i, j] for i in range(4) for j in range(4)], dtype=float)
+    for _ in range(300):
+        N = int(rng.integers(2, 12))
+        species = np.sort(rng.integers(0, 2, N)).astype(np.int64)
+        x = sites[rng.choice(len(sites), N, replace=False)].ravel()
+        _assert_numpys(x[None, :], species, r_contact)
 
 
 def _renumbered(x, perm):
@@ -81,11 +99,11 @@ def test_every_renumbering_gives_one_of_the_relabelled_keys(n_s, n_l):
     for x in xs:
         keys = {k.tobytes() for k in relabelled_keys(x, species, potential.r_inflection, 10**6)}
         assert relabelled_keys(x, species, potential.r_inflection, 10**6)[0].tobytes() == \
-            graph_key(pair_distances(x), species, potential.r_inflection)[1].tobytes()
+            block_keys(x[None, :], species, potential.r_inflection)[1][0].tobytes()
         for _ in range(20):
             # a renumbering within each species keeps the species vector
             perm = np.concatenate([rng.permutation(np.nonzero(species == s)[0]) for s in (0, 1)])
-            _, key, _ = graph_key(pair_distances(_renumbered(x, perm)), species, potential.r_inflection)
+            key = block_keys(_renumbered(x, perm)[None, :], species, potential.r_inflection)[1][0]
             assert key.tobytes() in keys
 
 
@@ -101,22 +119,3 @@ def test_relabelled_keys_are_one_coloured_graph_and_capped():
     assert len(labels) == 1
     assert len({k.tobytes() for k in keys}) > 1            # not every renumbering is a symmetry
     assert relabelled_keys(lattice, species, r_contact, 575).shape[0] == 1
-
-
-def test_key_order_and_fingerprint_sort_as_numpy_does():
-    """The hand-written sorts (cheap to compile) give numpy's stable argsorts and np.sort exactly."""
-    import numpy as np
-
-    from landscape.identity.graph_keys import _key_order, fingerprint_of, pair_distances
-    rng = np.random.default_rng(5)
-    for _ in range(500):
-        N = int(rng.integers(2, 12))
-        species, degree, rounded = rng.integers(0, 2, N), rng.integers(0, 4, N), rng.integers(0, 5, N)
-        ref = np.arange(N)
-        for criterion in (rounded, degree, species):          # least significant first, each stable
-            ref = ref[np.argsort(criterion[ref], kind="mergesort")]
-        assert np.array_equal(_key_order(species, degree, rounded), ref)
-        r = pair_distances(rng.normal(size=2 * N))
-        i, j = np.triu_indices(N, 1)
-        kinds = species[i] + species[j]
-        assert np.array_equal(fingerprint_of(r, species), np.concatenate([np.sort(r[i, j][kinds == k]) for k in range(3)]))

@@ -20,7 +20,7 @@ def _moved(c, rng):
 
 
 def _look_up(known, classifier, x, species, u):
-    connected, keys, _, fps = block_keys(x, species, classifier.potential.r_inflection)
+    connected, keys, _, fps, _ = block_keys(x, species, classifier.potential.r_inflection)
     return known.look_up_block(connected, np.array([0.0]), classifier.gradient_tol, keys, fps, np.array([u]))[0], keys[0]
 
 
@@ -79,10 +79,10 @@ def test_fragmented_and_unconverged_are_answered_in_the_kernel():
     c = classifier.index.items[0]
     species = c.species.astype(np.int64)
     apart = (c.positions * 5.0).ravel()[None, :]
-    connected, keys, _, fps = block_keys(apart, species, catalog.potential.r_inflection)
+    connected, keys, _, fps, _ = block_keys(apart, species, catalog.potential.r_inflection)
     assert known.look_up_block(connected, np.array([0.0]), 1e-10, keys, fps, np.array([0.0]))[0] == \
         known_minima.FRAGMENTED
     x = c.positions.ravel()[None, :]
-    connected, keys, _, fps = block_keys(x, species, catalog.potential.r_inflection)
+    connected, keys, _, fps, _ = block_keys(x, species, catalog.potential.r_inflection)
     assert known.look_up_block(connected, np.array([1e-3]), 1e-10, keys, fps, np.array([c.energy]))[0] == \
         known_minima.NOT_CONVERGED

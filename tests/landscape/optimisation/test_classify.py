@@ -6,7 +6,7 @@ from landscape.storage.hdf5 import read_catalog, shipped_catalogs
 from landscape.optimisation.classify import KNOWN, LABELS, Classifier
 from landscape.model.composition import species_array
 from landscape.potentials.energy import energy_gradient
-from landscape.identity.graph_keys import block_keys, graph_key, pair_distances
+from landscape.identity.graph_keys import block_keys
 from landscape.identity.known_minima import key_hash
 from landscape.identity.labels import certificate
 from landscape.sampling.quench import box_side
@@ -43,7 +43,7 @@ def test_graph_key_certificate_is_the_certificate_of_the_graph():
         perm = rng.permutation(c.species.size)
         x = c.positions[perm].ravel()[None, :]
         species = c.species[perm].astype(np.int64)
-        connected, keys, orders, _ = block_keys(x, species, catalog.potential.r_inflection)
+        connected, keys, orders, _, _ = block_keys(x, species, catalog.potential.r_inflection)
         N = species.size
         assert connected[0]
         assert certificate(keys[0].reshape(N, N).astype(bool), species[orders[0]]) == c.certificate
@@ -78,7 +78,7 @@ def test_copies_of_a_classifier_in_one_process_share_its_look_up():
     # copy meet the minimum again, and find the key back in the second copy's look-up
     species = np.asarray(entry.clusters[0].species, dtype=np.int64)
     x = entry.clusters[0].positions.ravel().copy()
-    _, key, _ = graph_key(pair_distances(x), species, catalog.potential.r_inflection)
+    key = block_keys(x[None, :], species, catalog.potential.r_inflection)[1][0]
     shared = first.known()
     kept = shared.slot_hash != key_hash(key)
     shared.slot_hash, shared.slot_keys, shared.slot_cert = (shared.slot_hash[kept], shared.slot_keys[kept],
