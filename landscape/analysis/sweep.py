@@ -206,7 +206,9 @@ def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> 
     """Build every grid point whose catalogue DIR lacks, or holds only in part (a sweep of a
     smaller grid, or without the sample: that file is extended, not replaced).  progress(path)
     is called as each point lands.  InputError, before anything is built, if a point's file is
-    not a readable catalogue."""
+    not a readable catalogue; Conflict, once every other point is written, if another command
+    wrote a point's file while the sweep built it (the sweep's result for it is then in a side
+    file)."""
     from landscape.parallel import stream_tasks
     from landscape.storage.atomic import atomic_file
     from landscape.storage.updates import Conflict, locked, side_file
@@ -237,23 +239,27 @@ def run_sweep(grid: SweepGrid, folder: str, workers: int = 1, progress=None) -> 
         sent[path] = hashlib.sha256(existing).hexdigest()
         return PointTask(p, grid, existing)
 
+    conflicts = []                        # (path, side file) of points another command wrote meanwhile
     for potential, data in zip(todo, stream_tasks(build_point, map(task, todo), workers)):
         path = paths[potential]
         with locked(path):
             # another command may have written the point's file since its task was sent: then
-            # this result is kept beside it, not written over it
-            now = _digest(path)
-            if now != sent[path]:
+            # this result is kept beside it, not written over it, and the other points go on
+            if _digest(path) != sent[path]:
                 side = side_file(path)
                 with atomic_file(side) as tmp, open(tmp, "wb") as f:
                     f.write(data)
-                raise Conflict(f"{path} was {'changed' if sent[path] else 'written'} by another command while "
-                               f"the sweep built it; the sweep's result is kept in {side}")
+                conflicts.append((path, side))
+                continue
             with atomic_file(path) as tmp, open(tmp, "wb") as f:
                 f.write(data)
         built.append(path)
         if progress is not None:
             progress(path)
+    if conflicts:
+        raise Conflict(f"{len(conflicts)} point file(s) were written by another command while the sweep built "
+                       f"them, and the sweep's results are kept beside them ({', '.join(s for _, s in conflicts)}); "
+                       f"the other {len(built)} built point(s) were written")
     return SweepRun(built, kept, extended, read)
 
 

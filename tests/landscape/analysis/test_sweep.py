@@ -155,21 +155,25 @@ def test_a_point_file_written_by_another_command_meanwhile_is_not_written_over(t
     from landscape.analysis import sweep
     from landscape.storage.updates import Conflict
     folder = str(tmp_path / "s")
-    grid = SweepGrid(potentials=((12, 6),), mixings=("jkr",), ratios=(1.4,), nmax=3)
-    path = point_path(folder, grid.points()[0])
+    grid = SweepGrid(potentials=((12, 6),), mixings=("jkr",), ratios=(1.4, 1.2), nmax=3)
+    order = sweep.pairs_taking_turns(grid.points())
+    first, other = (point_path(folder, p) for p in order)
     build = sweep.build_point
 
     def build_while_another_command_writes(task):
         data = build(task)
-        open(path, "w").write("another command's file")
+        if point_path(folder, task.potential) == first:
+            open(first, "w").write("another command's file")
         return data
 
     monkeypatch.setattr(sweep, "build_point", build_while_another_command_writes)
-    with pytest.raises(Conflict, match="kept in"):
+    with pytest.raises(Conflict, match=r"1 point file\(s\).*kept beside them.*the other 1 built point"):
         sweep.run_sweep(grid, folder, workers=1)
-    assert open(path).read() == "another command's file"
+    assert open(first).read() == "another command's file"
     side = [n for n in os.listdir(folder) if ".unmerged-" in n]
     assert len(side) == 1 and (3, 0) in read_catalog(os.path.join(folder, side[0])).entries
+    # the point after the conflicting one is built and written all the same
+    assert read_catalog(other).potential.ratio == order[1].ratio != order[0].ratio
 
 
 def test_a_dask_scheduler_with_two_workers_gives_the_local_sweep(tmp_path, capsys):
