@@ -3,7 +3,8 @@
     python benchmarks/robustness.py [--repeat 3]
 
 Each case works on a fresh N <= 4 (12,6) catalogue in a temporary folder: concurrent writers,
-signals to a parallel command and during the catalogue write, the file swapped for another
+signals to a parallel command (a sweep among them, then the sweep again) and during the
+catalogue write, the file swapped for another
 potential's catalogue under a running command, read-only files, symbolic and hard links, nine
 kinds of damaged dataset read by six commands, oversized input and --workers beyond the cores,
 and the debris a SIGKILLed writer leaves for the next write.  For each it counts
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import hashlib
+import itertools
 import os
 import shutil
 import signal
@@ -72,6 +74,7 @@ def alive(pid):
 
 
 FIELDS = ("one-line", "tracebacks", "silent", "lost", "orphans", "debris")
+_MOMENTS = itertools.count()     # seeds of the random moments at which cases kill: each run its own
 
 
 def outcome(**counts):
@@ -225,6 +228,41 @@ def case_signal(folder, command, how):
                    tracebacks=traceback(err), silent=int(p.returncode == 0))
 
 
+def case_signal_sweep(folder, how):
+    """`how` to a parallel sweep at a random moment (seeded), then the same sweep again: every
+    point file the first left is a readable catalogue of its point, the rerun completes the grid
+    (keeping those), and neither leaves debris once the rerun is done."""
+    out = os.path.join(folder, "sweep")
+    argv = ["sweep", "--out", out, "--potentials", "12,6", "--mixing", "jkr,cubic", "--ratios", "1.2,1.3,1.4,1.5",
+            "--nmax", "7", "--workers", "2", "--quiet"]          # 8 points, about 14 s warm on 2 cores
+    p = start(argv)
+    deadline = time.time() + 60
+    while time.time() < deadline and len(workers_of(p.pid)) < 2:
+        time.sleep(0.02)
+    workers = workers_of(p.pid)
+    time.sleep(np.random.default_rng(next(_MOMENTS)).uniform(0.5, 8.0))
+    os.kill(p.pid, how)
+    p.wait(timeout=60)
+    err = p.stderr.read()
+    time.sleep(1.0)
+    orphans = sum(alive(w) for w in workers)
+    for w in workers:
+        if alive(w):
+            os.kill(w, signal.SIGKILL)
+    left = [n for n in os.listdir(out) if n.endswith(".h5") and not n.startswith(".")] if os.path.isdir(out) else []
+    unreadable = 0
+    for n in left:
+        try:
+            read_catalog(os.path.join(out, n))
+        except Exception:
+            unreadable += 1
+    code, _, err2 = run(argv)
+    points = [n for n in os.listdir(out) if n.endswith(".h5") and not n.startswith(".")]
+    return outcome(lost=unreadable + int(code != 0 or len(points) != 8), orphans=orphans,
+                   debris=len(debris(out)), tracebacks=traceback(err) + traceback(err2),
+                   silent=int(p.returncode == 0))
+
+
 def signal_at_the_write(path, how, name):
     """Start a sample and send `how` the moment its temporary catalogue appears; returns the
     process's exit status and stderr, and whether the signal was sent during the write."""
@@ -271,7 +309,7 @@ def case_kill_html(folder):
     site = os.path.join(folder, "site")
     assert run(["html", path, "--out", site])[0] == 0
     p = start(["html", path, "--out", site])
-    time.sleep(np.random.default_rng(len(os.listdir(folder))).uniform(0.3, 2.0))
+    time.sleep(np.random.default_rng(next(_MOMENTS)).uniform(0.3, 2.0))
     p.kill()
     p.communicate(timeout=60)
     code, _, err = run(["html", path, "--out", site])
@@ -414,6 +452,8 @@ CASES = [("two samplers, different names", case_two_samplers),
          ("two samplers, one through a symlink", case_link_and_target)]
 CASES += [(f"{sig.name} of a parallel {cmd}", lambda folder, cmd=cmd, sig=sig: case_signal(folder, cmd, sig))
           for cmd in ("build", "complete", "sample") for sig in (signal.SIGKILL, signal.SIGTERM, signal.SIGINT)]
+CASES += [(f"{sig.name} of a parallel sweep, then the sweep", lambda folder, sig=sig: case_signal_sweep(folder, sig))
+          for sig in (signal.SIGKILL, signal.SIGTERM, signal.SIGINT)]
 CASES += [(f"{sig.name} during the catalogue write", lambda folder, sig=sig: case_signal_at_the_write(folder, sig))
           for sig in (signal.SIGTERM, signal.SIGINT)]
 CASES += [("SIGKILL during the write, then a write", case_kill_at_the_write),
