@@ -115,6 +115,7 @@ SAMPLING_OPTIONS = {"quench": ("packing", "pull"),
                     "insertion": ("t0", "rate", "dt", "gamma", "packing", "order"),
                     "equilibrium": ("temperature", "chains", "dt", "gamma", "container_margin", "replicas", "t_max")}
 MIN_CLASSIFIED = 0.01    # a sample is refused below this fraction of classified runs
+BASIN_SAMPLE = "quench"  # the sample whose probabilities stand for the basin volumes (the shipped files' name)
 NMAX_DEFAULT = 7     # a build's largest size when none is asked for
 CHECK_FROM_N = 8     # growth alone misses clusters from N = 7 on; from 8 a build checks each size by default
 

@@ -4,15 +4,17 @@ with how well each agrees."""
 from __future__ import annotations
 
 from landscape.cli._common import add_seed, add_workers, format_table, seed, workers
+from landscape.settings import BASIN_SAMPLE
 
 
 def add_arguments(p):
     p.add_argument("catalog", help="catalogue file (.h5) with transition states")
     p.add_argument("--composition", required=True, help="the composition, e.g. 3S3L")
     p.add_argument("--sample", required=True, help="the measured sample (a cooling or insertion protocol: its T0 and R are used)")
-    p.add_argument("--basin-sample", default="quench", help="the random-quench sample for the basin volumes "
-                                                            "(default: the one named quench, else the largest "
-                                                            "quench-protocol sample; left out if there is none)")
+    p.add_argument("--basin-sample", default=BASIN_SAMPLE, help=f"the random-quench sample for the basin volumes "
+                                                                f"(default: the one named {BASIN_SAMPLE}, else the "
+                                                                "largest quench-protocol sample; left out if there "
+                                                                "is none)")
     p.add_argument("--t0", type=float, default=None, help="override the sample's T0")
     p.add_argument("--rate", type=float, default=None, help="override the sample's cooling rate")
     p.add_argument("--assembly-runs", type=int, default=None,
@@ -37,11 +39,7 @@ def run(args) -> int:
     sample = entry.sample_named(args.sample)
     t0, rate = cooling_parameters(sample, args.t0, args.rate)
     CoolingSettings(t0=t0, rate=rate)
-    basin = entry.samples.get(args.basin_sample)
-    if basin is None and args.basin_sample == "quench":
-        # no sample named 'quench' (the shipped files' name): the largest random-quench sample
-        quench = [s for s in entry.samples.values() if s.protocol == "quench"]
-        basin = max(quench, key=lambda s: (s.classified, s.name)) if quench else None
+    basin = entry.basin_sample(args.basin_sample)
     pred, chain = sample_predictions(catalog, entry, sample, t0, rate, basin, args.assembly_runs, seed(args),
                                      workers(args))
     made_from = [next(iter(chain.through[j]), "-") for j in range(len(entry.clusters))] if chain else None

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from landscape.cli._common import format_table
-from landscape.settings import CoolingSettings
+from landscape.settings import BASIN_SAMPLE, CoolingSettings
 
 
 def add_arguments(p):
@@ -13,7 +13,9 @@ def add_arguments(p):
     p.add_argument("--t0", type=float, default=c.t0, help=f"initial temperature, eps_LL (default {c.t0:g})")
     p.add_argument("--start", default="equilibrium", choices=["equilibrium", "basin"],
                    help="initial distribution: harmonic equilibrium at T0 (default) or a quench sample's")
-    p.add_argument("--basin-sample", default="quench", help="with --start basin: the quench sample (default quench)")
+    p.add_argument("--basin-sample", default=BASIN_SAMPLE,
+                   help=f"with --start basin: the random-quench sample (default: the one named {BASIN_SAMPLE}, "
+                        "else the largest quench-protocol sample)")
 
 
 def run(args) -> int:
@@ -27,7 +29,12 @@ def run(args) -> int:
     entry.require_transition_states()
     basin = None
     if args.start == "basin":
-        basin = entry.sample_named(args.basin_sample).probability
+        sample = entry.basin_sample(args.basin_sample)
+        if sample is None:
+            from landscape.errors import InputError
+            raise InputError(f"--start basin needs a random-quench sample of {entry.name}; none is stored "
+                             f"(clusters sample {args.catalog} --composition {entry.name} --protocol quench)")
+        basin = sample.probability
     eq = occupation(entry, [args.t0], catalog.settings.zero_tol)[0]
     final = anneal(entry, catalog.potential, args.t0, args.rate, args.start, catalog.settings.zero_tol, basin=basin)
     rows = [[c.index, c.energy_per_bubble, c.contact_class, float(eq[c.index - 1]), float(final[c.index - 1])]

@@ -82,7 +82,7 @@ def run(args) -> int:
         if args.sample not in entry.samples:
             raise InputError("--kind explain needs --sample NAME of a cooling or insertion sample")
         sample = entry.samples[args.sample]
-        pred, _ = sample_predictions(catalog, entry, sample, basin_sample=entry.samples.get("quench"))
+        pred, _ = sample_predictions(catalog, entry, sample, basin_sample=entry.basin_sample())
         out = args.out or f"{stem}_{entry.name}_explain.png"
         plots.explain(catalog, entry, sample, pred, out)
         return _wrote(out)

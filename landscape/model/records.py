@@ -8,7 +8,7 @@ import numpy as np
 from landscape.errors import InputError
 from landscape.model.composition import composition_name
 from landscape.potentials.pair import Potential
-from landscape.settings import GrowthSettings
+from landscape.settings import BASIN_SAMPLE, GrowthSettings
 
 STAT_KEYS = ("candidates", "overlap", "minimisations", "not_converged", "not_converged_soft", "saddle", "marginal",
              "disconnected", "duplicate", "new", "variant", "ambiguous")
@@ -253,6 +253,16 @@ class CompositionEntry:
         if name not in self.samples:
             raise InputError(f"no sample {name!r} in {self.name} (have: {', '.join(sorted(self.samples))})")
         return self.samples[name]
+
+    def basin_sample(self, name: str = BASIN_SAMPLE) -> "Sample | None":
+        """The random-quench sample whose probabilities stand for the basin volumes: the sample
+        `name`.  Under the default name, where no sample is called that, the quench-protocol
+        sample with the most classified runs (None where there is none); a name given that is
+        not there is an InputError (sample_named's)."""
+        if name in self.samples or name != BASIN_SAMPLE:
+            return self.sample_named(name)
+        quench = [s for s in self.samples.values() if s.protocol == "quench"]
+        return max(quench, key=lambda s: (s.classified, s.name)) if quench else None
 
     def require_transition_states(self) -> None:
         """InputError unless `clusters connect` has stored this composition's network."""

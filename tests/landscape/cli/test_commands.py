@@ -442,16 +442,29 @@ def test_certify_stores_its_record_and_counts_show_it(capsys, tmp_path):
     assert counts_rows(out)["3S2L"][10] == 0      # by_graphs: nothing added
 
 
-def test_explain_finds_the_quench_sample_for_the_basins_by_its_protocol(capsys, tmp_path):
+def test_explain_finds_the_quench_sample_for_the_basins_by_its_protocol(capsys, tmp_path, monkeypatch):
     """Without a sample named 'quench' (the shipped name), explain takes the largest random-quench
-    sample as the basin volumes, and with it basin_anneal."""
+    sample as the basin volumes, and with it basin_anneal; so do its plot and kinetics --start
+    basin.  A --basin-sample that is not there is refused in one line, not left out."""
+    from landscape.views import plots
     path = str(tmp_path / "c.h5")
     assert run(capsys, "build", "--nmax", "4", "--out", path, "--workers", "1", "--quiet")[0] == 0
-    for argv in (["connect", path, "--composition", "2S2L", "--quiet"],
-                 ["sample", path, "--protocol", "quench", "--composition", "2S2L", "--runs", "500", "--quiet"],
+    assert run(capsys, "connect", path, "--composition", "2S2L", "--quiet")[0] == 0
+    code, _, err = run(capsys, "kinetics", path, "--composition", "2S2L", "--start", "basin")
+    assert code == 2 and "needs a random-quench sample" in err and len(err.strip().splitlines()) == 1
+    for argv in (["sample", path, "--protocol", "quench", "--composition", "2S2L", "--runs", "500", "--quiet"],
+                 ["sample", path, "--protocol", "quench", "--composition", "2S2L", "--runs", "100", "--quiet"],
                  ["sample", path, "--protocol", "cooling", "--composition", "2S2L", "--runs", "200", "--name", "c",
                   "--quiet"]):
         assert run(capsys, *argv)[0] == 0
     code, out, err = run(capsys, "explain", path, "--composition", "2S2L", "--sample", "c")
     assert code == 0, err
     assert "basins of 'quench-seed0-runs500'" in out and "basin_anneal" in out.split("prediction")[1]
+    drawn = {}
+    monkeypatch.setattr(plots, "explain", lambda catalog, entry, sample, pred, out: drawn.update(pred))
+    assert run(capsys, "plot", path, "--kind", "explain", "--composition", "2S2L", "--sample", "c")[0] == 0
+    assert "basin" in drawn and "basin_anneal" in drawn
+    code, out, err = run(capsys, "kinetics", path, "--composition", "2S2L", "--start", "basin")
+    assert code == 0 and "start: basin" in out, err
+    code, _, err = run(capsys, "explain", path, "--composition", "2S2L", "--sample", "c", "--basin-sample", "nope")
+    assert code == 2 and "no sample 'nope'" in err

@@ -25,3 +25,21 @@ def test_check_trials_counts_what_ran():
     assert check_trials({"steps_total": 120, "quench_runs": 300}) == 420       # before the survey
     assert check_trials({"steps_total": 120, "quench_runs": 0, "nbhd_trials": 60}) == 180
     assert check_trials({}) == 0
+
+
+def test_the_basin_sample_is_the_named_one_else_the_largest_quench_sample():
+    import pytest
+    from types import SimpleNamespace
+    from landscape.errors import InputError
+    entry = CompositionEntry.__new__(CompositionEntry)
+    entry.n_s, entry.n_l = 2, 2
+    sample = lambda name, protocol, classified: SimpleNamespace(name=name, protocol=protocol, classified=classified)
+    entry.samples = {"c": sample("c", "cooling", 900)}
+    assert entry.basin_sample() is None
+    entry.samples.update(q1=sample("q1", "quench", 300), q2=sample("q2", "quench", 500))
+    assert entry.basin_sample().name == "q2"
+    assert entry.basin_sample("q1").name == "q1" and entry.basin_sample("c").name == "c"
+    entry.samples["quench"] = sample("quench", "quench", 10)
+    assert entry.basin_sample().name == "quench"
+    with pytest.raises(InputError, match="no sample 'nope'"):
+        entry.basin_sample("nope")
