@@ -14,7 +14,7 @@ import time
 
 from landscape.sampling.basin import hop
 from landscape.settings import HoppingSettings
-from landscape.storage.hdf5 import read_catalog
+from landscape.storage.hdf5 import read_catalog, resolve_catalog
 
 
 def main():
@@ -27,7 +27,7 @@ def main():
           f"{args.workers} workers, default step size / temperature / swap / pull")
     print(f"{'catalogue':<14} {'seed':>4} {'clusters':>8} {'steps/chain':>11} {'last new step':>13} {'wall s':>8}")
     for name in ("lj12-6_jkr", "lj30-50_jkr"):
-        catalog = read_catalog(f"catalogs/{name}.h5")
+        catalog = read_catalog(resolve_catalog(name))
         entry = catalog.entries[(3, 3)]
         for seed in range(args.seeds):
             steps = 50

@@ -12,12 +12,11 @@ classification rate of each path on one core (the quench itself not included).
 from __future__ import annotations
 
 import argparse
-import glob
 import time
 
 import numpy as np
 
-from landscape.storage.hdf5 import read_catalog
+from landscape.storage.hdf5 import read_catalog, shipped_catalogs
 from landscape.optimisation.classify import LABELS, Classifier
 from landscape.model.composition import species_array
 from landscape.sampling.quench import BLOCK, box_side
@@ -47,7 +46,7 @@ def compare(catalog, key, runs):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=100_000)
-    ap.add_argument("--catalogs", nargs="*", default=sorted(glob.glob("catalogs/*.h5")))
+    ap.add_argument("--catalogs", nargs="*", default=list(shipped_catalogs().values()))
     args = ap.parse_args()
     print(f"# block vs reference classification, {args.runs} quenches per row, one core")
     print(f"{'catalogue':<22} {'comp.':<6} {'identical':>10} {'block /s':>10} {'reference /s':>13} "

@@ -12,7 +12,7 @@ import os
 import time
 
 from enumerate.grow import grow
-from landscape.storage.hdf5 import read_catalog
+from landscape.storage.hdf5 import read_catalog, resolve_catalog
 from landscape.potentials.pair import Potential
 from landscape.settings import ConnectSettings
 from landscape.transitions.connect import connect
@@ -28,7 +28,7 @@ def main():
     grown = grow(Potential(12, 6), nmax=6, workers=args.workers)
     growth_wall = time.perf_counter() - t
     minimisations = sum(e.stats["minimisations"] for e in grown.entries.values())
-    catalog = read_catalog("catalogs/lj12-6_jkr.h5")
+    catalog = read_catalog(resolve_catalog("lj12-6_jkr"))
     connect(catalog, [catalog.entries[(2, 2)]], ConnectSettings(), workers=1)   # compile
     rows = []
     for label, sizes in (("N <= 6", range(2, 7)), ("N = 7", [7] if args.n7 else [])):

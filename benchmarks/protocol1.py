@@ -7,7 +7,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from landscape.storage.hdf5 import read_catalog
+from landscape.storage.hdf5 import read_catalog, resolve_catalog
 from landscape.potentials.pair import Potential, parse_exponents
 from landscape.sampling.protocols import sample_protocol
 from landscape.settings import CoolingSettings
@@ -19,7 +19,7 @@ def main():
     ap.add_argument("--potential", default="12,6")
     args = ap.parse_args()
     potential = Potential(*parse_exponents(args.potential))
-    catalog = read_catalog(f"catalogs/{potential.name()}.h5")
+    catalog = read_catalog(resolve_catalog(potential.name()))
     entry = catalog.entries[(3, 3)]
     # compile / load the kernels first
     sample_protocol(entry, potential, catalog.settings, CoolingSettings(), 4, 0, "warm", workers=1)

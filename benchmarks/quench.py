@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-from landscape.storage.hdf5 import read_catalog
+from landscape.storage.hdf5 import read_catalog, resolve_catalog
 from landscape.optimisation.classify import LABELS
 from landscape.model.composition import species_array
 from landscape.optimisation.batch_minimize import quench_batch
@@ -153,7 +153,7 @@ def main():
     rows = []
     for n_s, n_l in ((3, 3), (3, 4)):
         species, starts = starts_for(n_s, n_l, potential, args.runs)
-        catalog = read_catalog(f"catalogs/{potential.name()}.h5")
+        catalog = read_catalog(resolve_catalog(potential.name()))
         entry = catalog.entries[(n_s, n_l)]
         kernel = kernel_quencher(potential, species, starts)
         # the kernels' first call in a process loads them from numba's cache (about a second,

@@ -1,6 +1,6 @@
 """Thermodynamics and kinetics cost: clusters thermo and kinetics for every composition of a catalogue.
 
-    python benchmarks/thermo.py [--catalog catalogs/lj12-6_jkr.h5]
+    python benchmarks/thermo.py [--catalog lj12-6_jkr]
 
 Times the harmonic occupation and heat capacity at 50 temperatures and the annealed master
 equation (T0 = 0.2, R = 0.1) for every composition that has transition states.
@@ -10,15 +10,15 @@ from __future__ import annotations
 import argparse
 import time
 
-from landscape.storage.hdf5 import read_catalog
+from landscape.storage.hdf5 import read_catalog, resolve_catalog
 from landscape.thermodynamics.harmonic import anneal, heat_capacity, occupation
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--catalog", default="catalogs/lj12-6_jkr.h5")
+    ap.add_argument("--catalog", default="lj12-6_jkr")
     args = ap.parse_args()
-    catalog = read_catalog(args.catalog)
+    catalog = read_catalog(resolve_catalog(args.catalog))
     entries = [e for n in catalog.levels() for e in catalog.at(n) if e.connect and len(e.clusters)]
     T = [0.01 + 0.01 * k for k in range(50)]
     t = time.perf_counter()
