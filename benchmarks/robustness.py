@@ -204,18 +204,15 @@ def case_link_and_target(folder):
     return concurrent(folder, [sample_job(link, "a"), sample_job(path, "b")], check)
 
 
-def case_signal(folder, command, how):
-    path = fresh_catalog(folder)
-    before = sha(path)
-    argv = {"build": ["build", "--nmax", "7", "--out", path, "--quiet", "--workers", "2"],
-            "complete": ["complete", path, "--steps", "20000", "--chains", "4", "--workers", "2"],
-            "sample": ["sample", path, "--protocol", "quench", "--composition", "2S2L", "--runs", "200000",
-                       "--name", "s", "--workers", "2"]}[command]
+def signal_parallel(argv, how, delay=0.0):
+    """Start a parallel command, send `how` `delay` s after both its workers are up, and reap:
+    (the process, its stderr, how many workers were still alive a second after it ended)."""
     p = start(argv)
     deadline = time.time() + 60
     while time.time() < deadline and len(workers_of(p.pid)) < 2:
         time.sleep(0.02)
     workers = workers_of(p.pid)
+    time.sleep(delay)
     os.kill(p.pid, how)
     p.wait(timeout=60)
     err = p.stderr.read()
@@ -224,6 +221,17 @@ def case_signal(folder, command, how):
     for w in workers:
         if alive(w):
             os.kill(w, signal.SIGKILL)
+    return p, err, orphans
+
+
+def case_signal(folder, command, how):
+    path = fresh_catalog(folder)
+    before = sha(path)
+    argv = {"build": ["build", "--nmax", "7", "--out", path, "--quiet", "--workers", "2"],
+            "complete": ["complete", path, "--steps", "20000", "--chains", "4", "--workers", "2"],
+            "sample": ["sample", path, "--protocol", "quench", "--composition", "2S2L", "--runs", "200000",
+                       "--name", "s", "--workers", "2"]}[command]
+    p, err, orphans = signal_parallel(argv, how)
     return outcome(lost=int(sha(path) != before), orphans=orphans, debris=len(debris(folder)),
                    tracebacks=traceback(err), silent=int(p.returncode == 0))
 
@@ -235,20 +243,7 @@ def case_signal_sweep(folder, how):
     out = os.path.join(folder, "sweep")
     argv = ["sweep", "--out", out, "--potentials", "12,6", "--mixing", "jkr,cubic", "--ratios", "1.2,1.3,1.4,1.5",
             "--nmax", "7", "--workers", "2", "--quiet"]          # 8 points, about 14 s warm on 2 cores
-    p = start(argv)
-    deadline = time.time() + 60
-    while time.time() < deadline and len(workers_of(p.pid)) < 2:
-        time.sleep(0.02)
-    workers = workers_of(p.pid)
-    time.sleep(np.random.default_rng(next(_MOMENTS)).uniform(0.5, 8.0))
-    os.kill(p.pid, how)
-    p.wait(timeout=60)
-    err = p.stderr.read()
-    time.sleep(1.0)
-    orphans = sum(alive(w) for w in workers)
-    for w in workers:
-        if alive(w):
-            os.kill(w, signal.SIGKILL)
+    p, err, orphans = signal_parallel(argv, how, np.random.default_rng(next(_MOMENTS)).uniform(0.5, 8.0))
     left = [n for n in os.listdir(out) if n.endswith(".h5") and not n.startswith(".")] if os.path.isdir(out) else []
     unreadable = 0
     for n in left:
