@@ -11,6 +11,7 @@ every catalogue as it was; a closed output pipe (`| head`) ends quietly.
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import os
 import shlex
@@ -265,6 +266,9 @@ def console_main() -> None:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     if code in (130, 143):
         os._exit(code)
+    # the interpreter's last garbage collections walk every object numba and the catalogue left
+    # (about 0.3 s on a build); everything is written and closed by now, so exempt them
+    gc.freeze()
     sys.exit(code)
 
 
