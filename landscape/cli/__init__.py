@@ -135,7 +135,7 @@ def _announce_compiling() -> None:
                     if said.value:
                         return
                     said.value = 1
-                print("compiling numba kernels: once per machine and potential exponents (10-30 s), cached "
+                print("compiling numba kernels: once per machine and potential exponents (seconds to a minute), cached "
                       "for every later run", file=sys.stderr, flush=True)
 
         def on_end(self, ev):

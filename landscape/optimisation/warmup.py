@@ -16,6 +16,7 @@ Groups here are the minimiser's and the classifier's; other layers add their own
 from __future__ import annotations
 
 import importlib
+import time
 from typing import Callable
 
 import numpy as np
@@ -27,14 +28,23 @@ from landscape.settings import MinimiserSettings
 
 GROUPS: dict[str, Callable[[Potential], None]] = {}
 PROBES: dict[str, tuple[str, ...]] = {}
+NEEDS: dict[str, tuple[str, ...]] = {}
+
+# how long a group waits for the kernels it needs (NEEDS) to reach numba's cache: a guard
+# against a lane that failed, far beyond any compilation; the group then compiles them itself
+NEEDS_WAIT_S = 60.0
 
 
-def group(name: str, probes: tuple[str, ...]):
+def group(name: str, probes: tuple[str, ...], needs: tuple[str, ...] = ()):
     """Register fn(potential) as the warm-up group `name`; probes: 'module:kernel' of the kernels
-    it compiles last (whose presence in numba's cache says the group has nothing to do)."""
+    it compiles last (whose presence in numba's cache says the group has nothing to do); needs:
+    'module:kernel' of kernels it calls that another lane of its stage compiles (or a group before
+    it in its own lane).  It starts once they are in numba's cache, to link them in from there:
+    a kernel numba compiles for a caller is optimised and emitted again inside it."""
     def register(fn):
         GROUPS[name] = fn
         PROBES[name] = probes
+        NEEDS[name] = needs
         return fn
     return register
 
@@ -70,6 +80,14 @@ def dimer_configuration(potential: Potential) -> tuple[np.ndarray, np.ndarray]:
     return np.array([0.0, 0.0, potential.r_min[0, 1], 0.0]), species
 
 
+@group("energy", ("landscape.potentials.energy:energy_gradient_pulled",))
+def _energy(potential: Potential) -> None:
+    """The energy and gradient that L-BFGS and Newton polish call (compiled once, linked into both)."""
+    from landscape.potentials.energy import energy_gradient_pulled
+    x, species = dimer_configuration(potential)
+    energy_gradient_pulled(x, species, *potential.tables(), 0.0, np.empty_like(x))
+
+
 @group("lbfgs", ("landscape.optimisation.minimize:lbfgs",))
 def _lbfgs(potential: Potential) -> None:
     from landscape.optimisation.minimize import lbfgs
@@ -86,11 +104,11 @@ def _hessian(potential: Potential) -> None:
     hessian(x, species, *potential.tables())
 
 
-@group("newton", ("landscape.optimisation.minimize:newton_polish",))
+@group("newton", ("landscape.optimisation.minimize:newton_polish",),
+       needs=("landscape.potentials.energy:energy_gradient_pulled", "landscape.potentials.hessian:hessian"))
 def _newton(potential: Potential) -> None:
     """Newton polish for minimize_stepwise (its Cholesky and eigen steps inlined into it; the
-    Hessian and energy_gradient_pulled it calls are linked in, from numba's cache where
-    another lane has compiled them)."""
+    Hessian and energy_gradient_pulled it calls are linked in from numba's cache)."""
     from landscape.optimisation.minimize import newton_polish
     x, species = dimer_configuration(potential)
     m = MinimiserSettings()
@@ -134,19 +152,26 @@ def _quench(potential: Potential) -> None:
 # a quench sample: the block quench beside the catalogue look-up
 QUENCH_SAMPLE = (("quench", "look-up"),)
 
-# a build: L-BFGS (with energy_gradient_pulled), the classifier's keys, then Newton polish, and
-# the Hessian, side by side.  Newton polish links in the Hessian and energy_gradient_pulled: after
-# the keys, both are in numba's cache, compiled by the other two lanes (it would compile them
-# again if it came first).  Three lanes on two cores keep both busy to the end.  Not the look-up:
+# a build, in three lanes side by side: the energy then L-BFGS; the classifier's keys; the Hessian
+# then Newton polish, which waits for the energy (NEEDS) and links both in from numba's cache.  The
+# lanes hold about equal work, and three on two cores keep both busy to the end.  Not the look-up:
 # growth's workers compile it in their first tasks, side by side (benchmarks/build.py: a stage of
 # its own made a first build 4 s slower)
-MINIMISER = (("lbfgs", ("keys", "newton"), "hessian"),)
+MINIMISER = ((("energy", "lbfgs"), "keys", ("hessian", "newton")),)
 
 
 def _run_lane(task: tuple[tuple[str, ...], Potential]) -> None:
     names, potential = task
     for name in names:
+        _await(NEEDS.get(name, ()), potential)
         GROUPS[name](potential)
+
+
+def _await(needs: tuple[str, ...], potential: Potential) -> None:
+    """Return once every kernel in needs is in numba's cache, or after NEEDS_WAIT_S."""
+    deadline = time.monotonic() + NEEDS_WAIT_S
+    while not all(cached(_kernel(path), potential) for path in needs) and time.monotonic() < deadline:
+        time.sleep(0.01)
 
 
 def _start_compiler() -> None:

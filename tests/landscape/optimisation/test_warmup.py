@@ -2,6 +2,7 @@
 only the groups numba's cache lacks run."""
 import os
 import subprocess
+import time
 import sys
 
 import pytest
@@ -115,3 +116,34 @@ def test_one_worker_compiles_nothing_ahead(monkeypatch):
 @njit(cache=True)
 def _never_compiled(x):
     return x
+
+
+def _provided():
+    """Stands for a kernel another lane compiles (test_a_group_waits_for_what_it_needs)."""
+
+
+def test_a_group_waits_for_what_it_needs(monkeypatch, tmp_path):
+    # 'needer' runs here and needs _provided, which the worker's lane puts in the "cache" (a file,
+    # in place of numba's) only after a while: needer must start after it, not at once
+    monkeypatch.setattr(warmup, "cached", lambda kernel, potential: (tmp_path / kernel.__name__).exists())
+
+    def provider(potential):
+        time.sleep(0.5)
+        (tmp_path / "_provided").touch()
+
+    seen = []
+    monkeypatch.setitem(warmup.GROUPS, "provider", provider)
+    monkeypatch.setitem(warmup.GROUPS, "needer", lambda p: seen.append((tmp_path / "_provided").exists()))
+    for name in ("provider", "needer"):
+        monkeypatch.setitem(warmup.PROBES, name, (f"{__name__}:_never_compiled",))
+    monkeypatch.setitem(warmup.NEEDS, "needer", (f"{__name__}:_provided",))
+    with Pool(2) as pool:
+        warmup.compile_ahead(pool, Potential(12, 6), (("provider", "needer"),))
+    assert seen == [True]
+
+
+def test_a_need_never_met_stops_the_wait(monkeypatch):
+    monkeypatch.setattr(warmup, "NEEDS_WAIT_S", 0.05)
+    start = time.monotonic()
+    warmup._await((f"{__name__}:_never_compiled",), Potential(12, 6))
+    assert time.monotonic() - start < 5.0
