@@ -80,11 +80,20 @@ def dimer_configuration(potential: Potential) -> tuple[np.ndarray, np.ndarray]:
     return np.array([0.0, 0.0, potential.r_min[0, 1], 0.0]), species
 
 
-@group("energy", ("landscape.potentials.energy:energy_gradient_pulled",))
+# what L-BFGS and Newton polish both call: compiled once, linked into both
+_SHARED = ("landscape.optimisation.minimize:max_abs", "landscape.optimisation.minimize:dot",
+           "landscape.optimisation.minimize:biggest_step", "landscape.potentials.energy:energy_gradient_pulled")
+
+
+@group("energy", _SHARED[-1:])
 def _energy(potential: Potential) -> None:
-    """The energy and gradient that L-BFGS and Newton polish call (compiled once, linked into both)."""
+    """The energy and gradient, and the vector helpers of the two minimisers."""
+    from landscape.optimisation.minimize import biggest_step, dot, max_abs
     from landscape.potentials.energy import energy_gradient_pulled
     x, species = dimer_configuration(potential)
+    max_abs(x)
+    dot(x, x)
+    biggest_step(x)
     energy_gradient_pulled(x, species, *potential.tables(), 0.0, np.empty_like(x))
 
 
@@ -105,10 +114,10 @@ def _hessian(potential: Potential) -> None:
 
 
 @group("newton", ("landscape.optimisation.minimize:newton_polish",),
-       needs=("landscape.potentials.energy:energy_gradient_pulled", "landscape.potentials.hessian:hessian"))
+       needs=_SHARED + ("landscape.potentials.hessian:hessian",))
 def _newton(potential: Potential) -> None:
     """Newton polish for minimize_stepwise (its Cholesky and eigen steps inlined into it; the
-    Hessian and energy_gradient_pulled it calls are linked in from numba's cache)."""
+    Hessian, the energy and the helpers it calls are linked in from numba's cache)."""
     from landscape.optimisation.minimize import newton_polish
     x, species = dimer_configuration(potential)
     m = MinimiserSettings()
@@ -153,7 +162,7 @@ def _quench(potential: Potential) -> None:
 QUENCH_SAMPLE = (("quench", "look-up"),)
 
 # a build, in three lanes side by side: the energy then L-BFGS; the classifier's keys; the Hessian
-# then Newton polish, which waits for the energy (NEEDS) and links both in from numba's cache.  The
+# then Newton polish, which waits for the energy (NEEDS) and links it in from numba's cache.  The
 # lanes hold about equal work, and three on two cores keep both busy to the end.  Not the look-up:
 # growth's workers compile it in their first tasks, side by side (benchmarks/build.py: a stage of
 # its own made a first build 4 s slower)
