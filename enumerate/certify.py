@@ -115,8 +115,7 @@ def realise(candidate: Candidate, seed_key: tuple, classifier: Classifier, bound
     new_same = False
     for o in outcomes:
         if o.kind == KNOWN:
-            c = classifier.index.items[_position(classifier, o)]
-            if c.certificate == candidate.label:
+            if o.certificate == candidate.label:
                 result.reached.append((int(o.index), int(o.variant)))
             else:
                 others[str(o.index) + (f"v{o.variant}" if o.variant else "")] += 1
@@ -138,15 +137,6 @@ def realise(candidate: Candidate, seed_key: tuple, classifier: Classifier, bound
         result.outcome = "not_ms"
     result.reached = sorted(set(result.reached))
     return result
-
-
-def _position(classifier: Classifier, outcome) -> int:
-    """The index position of a KNOWN outcome's minimum (cluster index, variant)."""
-    positions = classifier.__dict__.get("_positions")
-    if positions is None:
-        positions = {(m.index, m.variant): k for k, m in enumerate(classifier.index.items)}
-        classifier.__dict__["_positions"] = positions
-    return positions[(outcome.index, outcome.variant)]
 
 
 def realise_block(task: BlockTask) -> list[Realisation]:

@@ -91,6 +91,7 @@ class Outcome:
     energy: float = np.nan
     verdict: str = ""             # the stability verdict when not MS
     cluster: Cluster | None = None  # the canonical cluster when new
+    certificate: str = ""         # the catalogued minimum's certificate when known
 
 
 def minimum_key(outcome: Outcome, found: MinimaIndex) -> tuple[tuple | None, bool]:
@@ -247,7 +248,7 @@ class Classifier:
             code, u = found[k], float(us[k])
             if code >= 0:
                 c = self.index.items[code]
-                out.append(Outcome(KNOWN, c.index, c.variant, u))
+                out.append(Outcome(KNOWN, c.index, c.variant, u, certificate=c.certificate))
             elif code == known_minima.FRAGMENTED:
                 out.append(Outcome(FRAGMENTED, energy=u, verdict="disconnected"))
             elif code == known_minima.NOT_CONVERGED:
@@ -284,7 +285,7 @@ class Classifier:
         if k >= 0:
             # the same minimum as a catalogued MS one (the same rule as growth's)
             c = self.index.items[k]
-            return Outcome(KNOWN, c.index, c.variant, u)
+            return Outcome(KNOWN, c.index, c.variant, u, certificate=c.certificate)
         report = assess(x, species, self.potential, gmax, self.minimiser)
         if report.verdict == "disconnected":
             return Outcome(FRAGMENTED, energy=u, verdict=report.verdict)
