@@ -14,7 +14,10 @@ results do not depend on how its rows were paired.
 
 `quench_batch` is landscape.optimisation.minimize.quench for every row, its two L-BFGS stages
 (with the pull, then without) through lbfgs_batch and the rest (Newton polish,
-further rounds) row by row (minimize.finish_minimize).
+further rounds) row by row (finish_rows: minimize.finish_minimize).  It is plain Python around
+the two kernels: numba optimises and emits a callee's code again inside every kernel that calls
+it, so a kernel around lbfgs_batch would cost a first run its compilation a second time, and the
+two kernels compile side by side (landscape.optimisation.warmup).
 """
 from __future__ import annotations
 
@@ -244,18 +247,24 @@ def lbfgs_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_st
 
 
 @njit(cache=True)
-def quench_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull, newton_from):
-    """minimize.quench for every row of starts (M, 2N), the same bits.
-    Returns (x (M, 2N), U (M,), max|grad| (M,), status (M,))."""
-    if pull > 0.0:
-        xs = lbfgs_batch(starts, species, sigma, eps, r_cut, m, n, 1e-3, max_iter, max_step, pull)[0]
-    else:
-        xs = starts.copy()
-    xs, us, gs, its, status = lbfgs_batch(xs, species, sigma, eps, r_cut, m, n, max(gtol, newton_from), max_iter,
-                                          max_step, 0.0)
+def finish_rows(xs, us, gs, its, status, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
+    """minimize.finish_minimize for every row of xs (K, 2N), in place: the rest of `minimize` after
+    the first L-BFGS stage, which left xs, us, gs (K,), its, status (K,) int64."""
     for k in range(xs.shape[0]):
         x, us[k], gs[k], _, status[k] = finish_minimize(xs[k], us[k], gs[k], its[k], status[k], species, sigma,
                                                         eps, r_cut, m, n, gtol, max_iter, max_step)
         for j in range(x.shape[0]):     # not xs[k] = x: as in lbfgs_batch
             xs[k, j] = x[j]
+
+
+def quench_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull, newton_from):
+    """minimize.quench for every row of starts (M, 2N) float64, the same bits.
+    Returns (x (M, 2N), U (M,), max|grad| (M,), status (M,))."""
+    if pull > 0.0:
+        xs = lbfgs_batch(starts, species, sigma, eps, r_cut, m, n, 1e-3, max_iter, max_step, pull)[0]
+    else:
+        xs = np.array(starts, dtype=np.float64, order="C")
+    xs, us, gs, its, status = lbfgs_batch(xs, species, sigma, eps, r_cut, m, n, max(gtol, newton_from), max_iter,
+                                          max_step, 0.0)
+    finish_rows(xs, us, gs, its, status, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step)
     return xs, us, gs, status

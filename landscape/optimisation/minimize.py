@@ -31,6 +31,9 @@ from landscape.potentials.hessian import hessian
 CONVERGED, MAX_ITERATIONS, STALLED = 0, 1, 2
 MEMORY = 8          # L-BFGS memory: curvature pairs kept
 MAX_ESCAPES = 20    # steps across an energy step at r_cut before L-BFGS gives up (STALLED)
+# Newton polish's steps per round; an int64, not an int: numba types a kernel's literal or global
+# int by its value, which would compile newton_polish once more beside the specialisation called from Python
+NEWTON_ITERATIONS = np.int64(100)
 STATUS_NAMES = ("converged", "max_iterations", "stalled")
 
 
@@ -316,9 +319,7 @@ def absolute_eigen_step(H, g, p):
                 p[j] -= c * V[k, j]
 
 
-# inlined into finish_minimize, as that into its callers: one compiled unit less on a first run
-# (each unit compiles again everything it calls)
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def newton_polish(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
     """Modified Newton on the exact Hessian: step -sum_k (v_k.g)/|lambda_k| v_k over
     the non-trivial modes (|lambda| > 1e-10 lambda_max; the rigid-body modes are
@@ -406,7 +407,7 @@ def minimize_stepwise(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_
                                    max_step)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def finish_minimize(x, u, gmax, total, status, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
     """`minimize` after its first L-BFGS round, which returned (x, u, gmax, total, status)."""
     coarse = max(gtol, 1e-6)
@@ -419,7 +420,8 @@ def finish_minimize(x, u, gmax, total, status, species, sigma, eps, r_cut, m, n,
         if gmax < gtol:
             status = CONVERGED
             break
-        x, u, gmax, it, status = newton_polish(x, species, sigma, eps, r_cut, m, n, gtol, 100, max_step)
+        x, u, gmax, it, status = newton_polish(x, species, sigma, eps, r_cut, m, n, gtol, NEWTON_ITERATIONS,
+                                                max_step)
         total += it
         if status == CONVERGED:
             break

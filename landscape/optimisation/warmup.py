@@ -118,10 +118,10 @@ def _hessian(potential: Potential) -> None:
 def _newton(potential: Potential) -> None:
     """Newton polish for minimize_stepwise (its Cholesky and eigen steps inlined into it; the
     Hessian, the energy and the helpers it calls are linked in from numba's cache)."""
-    from landscape.optimisation.minimize import newton_polish
+    from landscape.optimisation.minimize import NEWTON_ITERATIONS, newton_polish
     x, species = dimer_configuration(potential)
     m = MinimiserSettings()
-    newton_polish(x, species, *potential.tables(), m.gradient_tol, 100, m.max_step)
+    newton_polish(x, species, *potential.tables(), m.gradient_tol, NEWTON_ITERATIONS, m.max_step)
 
 
 @group("keys", ("landscape.identity.graph_keys:block_keys", "landscape.identity.graph_keys:fingerprints_within"))
@@ -148,18 +148,31 @@ def _look_up(potential: Potential) -> None:
     classifier.classify(x, u, 0.0, species)
 
 
-@group("quench", ("landscape.optimisation.batch_minimize:quench_batch",))
-def _quench(potential: Potential) -> None:
-    """A classifier's block quench: quench_batch and the two-lane L-BFGS it calls."""
-    from landscape.optimisation.batch_minimize import quench_batch
+@group("batch-lbfgs", ("landscape.optimisation.batch_minimize:lbfgs_batch",))
+def _batch_lbfgs(potential: Potential) -> None:
+    """A classifier's block quench, its L-BFGS stages: the two-lane L-BFGS (with the two-lane
+    energy it calls)."""
+    from landscape.optimisation.batch_minimize import lbfgs_batch
     x, species = dimer_configuration(potential)
     m = MinimiserSettings()
-    quench_batch(x[None, :], species, *potential.tables(), m.gradient_tol, m.max_iterations, m.max_step, 0.02,
-                 m.newton_from)
+    lbfgs_batch(x[None, :], species, *potential.tables(), m.gradient_tol, m.max_iterations, m.max_step, 0.02)
 
 
-# a quench sample: the block quench beside the catalogue look-up
-QUENCH_SAMPLE = (("quench", "look-up"),)
+@group("finish", ("landscape.optimisation.batch_minimize:finish_rows",))
+def _finish(potential: Potential) -> None:
+    """A classifier's block quench, the rest: Newton polish and further rounds, row by row (it
+    links in the build's L-BFGS and Newton polish)."""
+    from landscape.optimisation.batch_minimize import finish_rows
+    x, species = dimer_configuration(potential)
+    m = MinimiserSettings()
+    one = np.zeros(1, dtype=np.int64)
+    finish_rows(x[None, :].copy(), np.zeros(1), np.zeros(1), one, one.copy(), species, *potential.tables(),
+                m.gradient_tol, m.max_iterations, m.max_step)
+
+
+# a quench sample: the block quench's two-lane L-BFGS beside the rest of it, then the catalogue
+# look-up
+QUENCH_SAMPLE = (("batch-lbfgs", ("finish", "look-up")),)
 
 # a build, in three lanes side by side: the energy then L-BFGS; the classifier's keys; the Hessian
 # then Newton polish, which waits for the energy (NEEDS) and links it in from numba's cache.  The

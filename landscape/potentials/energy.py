@@ -228,7 +228,7 @@ def _add_pull(x, pull, u, g):
     return u
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy")
 def energy_gradient_pulled_two(xa, xb, species, sigma, eps, r_cut, m, n, pull, ga, gb):
     """energy_gradient_pulled of two configurations, xa and xb (2N,), at once: (U_a, U_b),
     gradients into ga, gb; the same bits as two calls, in about 0.6 of their time."""
