@@ -38,10 +38,17 @@ from landscape.model.records import Catalog, CompositionEntry, add_minima
 from landscape.model.composition import species_array
 from landscape.identity.minima_index import MinimaIndex
 from enumerate.neighbourhood import NeighbourhoodBlock, merge_neighbourhood, neighbourhood_blocks, survey_block
+from landscape.optimisation.warmup import compile_ahead
 from landscape.parallel import Pool
 from landscape.sampling.quench import quench_blocks, quench_outcomes
 from landscape.settings import HoppingSettings, QuenchSettings, SurveySettings
 from enumerate.check_record import saturation_curve
+
+# the check's kernels on a first run (landscape.optimisation.warmup): basin hopping's, the block
+# quench's two-lane L-BFGS (the random quenches' and the survey's), and the rest of the block quench
+# then the look-up, side by side; without it each worker compiled every one of them itself
+CHECK = (("hop", "batch-lbfgs", ("finish", "look-up")),)
+
 
 @dataclass
 class CompositionCheck:
@@ -261,6 +268,7 @@ def run_completeness(catalog: Catalog, entries: list[CompositionEntry], hopping:
     plans = plan_checks(catalog, entries, hopping, survey)
     try:
         with Pool(workers) as pool:
+            compile_ahead(pool, catalog.potential, CHECK)      # a first run: the kernels compile side by side
             groups = pool.map_groups(run_search, [plan.tasks for plan in plans], chunksize=None)
             for plan, results in zip(plans, groups):
                 records.append(finish_check(catalog, plan, results))

@@ -132,9 +132,9 @@ def _keys(potential: Potential) -> None:
     fingerprints_within(fps[0], fps[0], 1e-6)
 
 
-@group("look-up", ("landscape.identity.graph_keys:relabelled_keys", "landscape.identity.known_minima:look_up_block"))
-def _look_up(potential: Potential) -> None:
-    """The catalogue look-up of a classifier (its index of one minimum: the dimer)."""
+def dimer_classifier(potential: Potential):
+    """(classifier, x (4,), U, species (2,)): a Classifier whose catalogue is the SL dimer, and
+    that dimer at its minimum."""
     from landscape.optimisation.classify import Classifier, cluster_from_minimum
     from landscape.identity.minima_index import MinimaIndex
     from landscape.optimisation.stability import assess
@@ -144,7 +144,13 @@ def _look_up(potential: Potential) -> None:
     settings = GrowthSettings()
     u = energy(x, species, *potential.tables())
     cluster = cluster_from_minimum(x, u, 0.0, species, assess(x, species, potential, 0.0, settings.minimiser))
-    classifier = Classifier(MinimaIndex.of([cluster], settings), 1, potential, settings)
+    return Classifier(MinimaIndex.of([cluster], settings), 1, potential, settings), x, u, species
+
+
+@group("look-up", ("landscape.identity.graph_keys:relabelled_keys", "landscape.identity.known_minima:look_up_block"))
+def _look_up(potential: Potential) -> None:
+    """The catalogue look-up of a classifier (its index of one minimum: the dimer)."""
+    classifier, x, u, species = dimer_classifier(potential)
     classifier.classify(x, u, 0.0, species)
 
 

@@ -26,6 +26,7 @@ from landscape.identity.graph_keys import block_keys
 from landscape.identity.known_minima import look_up
 from landscape.identity.minima_index import MinimaIndex
 from landscape.optimisation.minimize import quench
+from landscape.optimisation.warmup import dimer_classifier, group
 from landscape.parallel import Pool
 from landscape.potentials.pair import Potential
 from landscape.settings import GrowthSettings, HoppingSettings, child_rng
@@ -211,3 +212,11 @@ def hop(entry: CompositionEntry, potential: Potential, settings: GrowthSettings,
     with Pool(workers) as pool:
         results = list(pool.map(run_chain, tasks, chunksize=1))
     return merge_chains(entry, settings, hopping, results)
+
+
+# the warm-up group of basin hopping (landscape.optimisation.warmup): one step of one chain on the
+# dimer, with the argument types of every chain
+@group("hop", ("landscape.sampling.basin:hop_until_miss",))
+def _compile_hop(potential: Potential) -> None:
+    classifier, x, u, species = dimer_classifier(potential)
+    run_chain(ChainTask(classifier, HoppingSettings(steps=1, chains=1), 0, x.reshape(-1, 2), species, u, 1))
