@@ -34,6 +34,7 @@ from landscape.identity.minima_index import MinimaIndex
 from landscape.model.records import Catalog, CompositionEntry
 from landscape.optimisation.classify import KNOWN, NEW, Classifier
 from landscape.optimisation.embed import built_starts, embed_batch
+from landscape.optimisation.warmup import compile_ahead, group
 from landscape.parallel import Pool
 from landscape.settings import CertifySettings
 
@@ -90,12 +91,10 @@ def _drawn(xs: np.ndarray, adjacency: np.ndarray, species: np.ndarray, bounds: D
     return (contact_matrices(p, species, potential) == adjacency[None]).all(axis=(1, 2)) & close_enough
 
 
-def realise(candidate: Candidate, seed_key: tuple, classifier: Classifier, bounds: DistanceBounds,
-            settings: CertifySettings) -> Realisation:
-    """Draw, relax and classify one candidate (seeded by seed_key: reproducible anywhere)."""
-    potential = classifier.potential
+def drawings(candidate: Candidate, rng: np.random.Generator, potential, settings: CertifySettings) -> np.ndarray:
+    """settings.embeddings fits of the candidate's graph (landscape.optimisation.embed), shape
+    (embeddings, 2N): half from starts built bubble by bubble along the graph, half from the disc."""
     species = candidate.species
-    rng = np.random.default_rng(np.random.SeedSequence(settings.seed, spawn_key=seed_key))
     target = np.ascontiguousarray(potential.r_min, dtype=np.float64)
     built = (settings.embeddings + 1) // 2
     n = species.shape[0]
@@ -103,8 +102,16 @@ def realise(candidate: Candidate, seed_key: tuple, classifier: Classifier, bound
                                        1e-3 * rng.standard_normal((built, 2 * n))),
                           _disc_starts(rng, settings.embeddings - built, n)])
     apart = np.ascontiguousarray(settings.apart * potential.r_inflection, dtype=np.float64)
-    xs, _ = embed_batch(x0s, candidate.adjacency.astype(np.uint8), species, target, apart,
-                        settings.embed_iterations)
+    return embed_batch(x0s, candidate.adjacency.astype(np.uint8), species, target, apart, settings.embed_iterations)[0]
+
+
+def realise(candidate: Candidate, seed_key: tuple, classifier: Classifier, bounds: DistanceBounds,
+            settings: CertifySettings) -> Realisation:
+    """Draw, relax and classify one candidate (seeded by seed_key: reproducible anywhere)."""
+    potential = classifier.potential
+    species = candidate.species
+    rng = np.random.default_rng(np.random.SeedSequence(settings.seed, spawn_key=seed_key))
+    xs = drawings(candidate, rng, potential, settings)
     drawn = _drawn(xs, candidate.adjacency, species, bounds, potential)
     result = Realisation(candidate.label, candidate.rigid, candidate.contacts, "not_drawn", int(drawn.sum()))
     if not drawn.any():
@@ -137,6 +144,18 @@ def realise(candidate: Candidate, seed_key: tuple, classifier: Classifier, bound
         result.outcome = "not_ms"
     result.reached = sorted(set(result.reached))
     return result
+
+
+@group("drawing", ("landscape.optimisation.embed:built_starts", "landscape.optimisation.embed:embed_batch"))
+def _compile_drawing(potential) -> None:
+    """The fits of a candidate graph: the dimer's, with the argument types of every candidate's."""
+    dimer = candidate_sets(potential, 2, [(1, 1)])[0].candidates[0]
+    drawings(dimer, np.random.default_rng(0), potential, CertifySettings(embeddings=2))
+
+
+# the kernels of a first run, side by side (landscape.optimisation.warmup): the block quench's
+# two-lane L-BFGS | the fits, the rest of the block quench and the look-up
+CERTIFY = (("batch-lbfgs", ("drawing", "finish", "look-up")),)
 
 
 def realise_block(task: BlockTask) -> list[Realisation]:
@@ -206,6 +225,7 @@ def certify(catalog: Catalog, entries: list[CompositionEntry], settings: Certify
             plans.append((e, cset, bounds, blocks))
     out = []
     with Pool(workers) as pool:
+        compile_ahead(pool, potential, CERTIFY)     # a first run: the kernels compile side by side
         groups = pool.map_groups(realise_block, [blocks for *_, blocks in plans], chunksize=None)
         for (e, cset, bounds, blocks), results in zip(plans, groups):
             realisations = [r for block in results for r in block]

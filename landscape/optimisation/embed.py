@@ -100,7 +100,8 @@ def embed_batch(x0s, adjacency, species, target, apart, max_iter):
     fs = np.empty(K)
     for k in range(K):
         x, f = embed_graph(x0s[k], adjacency, species, target, apart, max_iter)
-        xs[k] = x
+        for j in range(x.shape[0]):     # not xs[k] = x: a row copy compiles numba's shape-error path, seconds cold
+            xs[k, j] = x[j]
         fs[k] = f
     return xs, fs
 

@@ -13,8 +13,8 @@ from landscape.parallel import Pool
 from landscape.potentials.pair import Potential
 
 # In a fresh process with an empty numba cache: compile_ahead (the groups in two workers and this
-# process, with the command's compiling line on), then a small build, connect, quench sample and
-# completeness check with one worker, in this process.  The work must compile nothing more (else the warm-up compiled
+# process, with the command's compiling line on), then a small build, connect, quench sample,
+# completeness check and graph-side certificate with one worker, in this process.  The work must compile nothing more (else the warm-up compiled
 # other specialisations than the commands use, and a first run would compile again, kernel after
 # kernel).
 _CHECK = """
@@ -28,6 +28,7 @@ from enumerate.grow import grow
 from landscape.transitions.connect import connect
 from landscape.sampling.quench import sample_quench
 from enumerate.completeness import CHECK, run_completeness
+from enumerate.certify import CERTIFY, certify
 from landscape.settings import HoppingSettings, SurveySettings
 
 compiled = []
@@ -44,7 +45,7 @@ cli._announce_compiling()               # as a computing command does
 cli._announcing["active"] = True
 potential = Potential(12, 6)
 with Pool(2) as pool:                   # as a first run does: each group in a worker
-    compile_ahead(pool, potential, MINIMISER + CONNECT + QUENCH_SAMPLE + CHECK)
+    compile_ahead(pool, potential, MINIMISER + CONNECT + QUENCH_SAMPLE + CHECK + CERTIFY)
 cli._announcing["active"] = False
 event.register("numba:compile", Record())
 catalog = grow(potential, nmax=4, workers=1)
@@ -52,6 +53,7 @@ connect(catalog, [catalog.entries[(2, 2)], catalog.entries[(1, 3)]], ConnectSett
 sample_quench(catalog.entries[(2, 2)], potential, catalog.settings, 40, 1, "first", workers=1)
 run_completeness(catalog, [catalog.entries[(2, 2)]], HoppingSettings(steps=5, chains=1), workers=1,
                  survey=SurveySettings(steps=5, quenches=20, perturbations=2))
+certify(catalog, [catalog.entries[(2, 2)]], workers=1)
 print(sorted(set(compiled)))
 """
 
