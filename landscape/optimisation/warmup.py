@@ -11,7 +11,8 @@ group whose kernels numba's cache already holds is skipped.  Nothing computed he
 results never depend on it.
 
 Groups here are the minimiser's and the classifier's; other layers add their own
-(landscape.transitions.search, for connect).
+(landscape.transitions.search for connect, landscape.sampling.basin for basin hopping,
+enumerate.certify for the graph-side certificate).
 """
 from __future__ import annotations
 
@@ -39,8 +40,8 @@ def group(name: str, probes: tuple[str, ...], needs: tuple[str, ...] = ()):
     """Register fn(potential) as the warm-up group `name`; probes: 'module:kernel' of the kernels
     it compiles last (whose presence in numba's cache says the group has nothing to do); needs:
     'module:kernel' of kernels it calls that another lane of its stage compiles (or a group before
-    it in its own lane).  It starts once they are in numba's cache, to link them in from there:
-    a kernel numba compiles for a caller is optimised and emitted again inside it."""
+    it in its own lane).  It starts once they are in numba's cache, so that it loads them from
+    there rather than compiling them a second time."""
     def register(fn):
         GROUPS[name] = fn
         PROBES[name] = probes
