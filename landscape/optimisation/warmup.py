@@ -189,17 +189,19 @@ QUENCH_SAMPLE = (("batch-lbfgs", ("finish", "look-up")),)
 MINIMISER = ((("energy", "lbfgs"), "keys", ("hessian", "newton")),)
 
 
-def _run_lane(task: tuple[tuple[str, ...], Potential]) -> None:
+def _run_lane(task: tuple[tuple[str, ...], Potential], others_done: Callable[[], bool] = lambda: False) -> None:
     names, potential = task
     for name in names:
-        _await(NEEDS.get(name, ()), potential)
+        _await(NEEDS.get(name, ()), potential, others_done)
         GROUPS[name](potential)
 
 
-def _await(needs: tuple[str, ...], potential: Potential) -> None:
-    """Return once every kernel in needs is in numba's cache, or after NEEDS_WAIT_S."""
+def _await(needs: tuple[str, ...], potential: Potential, others_done: Callable[[], bool] = lambda: False) -> None:
+    """Return once every kernel in needs is in numba's cache, once others_done() (a lane that
+    was to compile them has ended, maybe in an error), or after NEEDS_WAIT_S."""
     deadline = time.monotonic() + NEEDS_WAIT_S
-    while not all(cached(_kernel(path), potential) for path in needs) and time.monotonic() < deadline:
+    while (not all(cached(_kernel(path), potential) for path in needs) and not others_done()
+           and time.monotonic() < deadline):
         time.sleep(0.01)
 
 
@@ -232,6 +234,6 @@ def compile_ahead(pool: Pool, potential: Potential, stages=MINIMISER) -> None:
             continue
         *others, own = stage
         started = [pool.submit(_run_lane, (lane, potential)) for lane in others]
-        _run_lane((own, potential))
+        _run_lane((own, potential), lambda: any(future.done() for future in started))
         for future in started:
             future.result()

@@ -153,3 +153,22 @@ def test_a_need_never_met_stops_the_wait(monkeypatch):
     start = time.monotonic()
     warmup._await((f"{__name__}:_never_compiled",), Potential(12, 6))
     assert time.monotonic() - start < 5.0
+
+
+def test_a_failed_lane_ends_the_wait_for_what_it_was_to_compile(monkeypatch):
+    # the worker's lane fails at once; the lane here, waiting for its kernel, must not sit out the
+    # whole NEEDS_WAIT_S before compile_ahead reports the failure
+    def provider(potential):
+        raise RuntimeError("the lane failed")
+
+    monkeypatch.setattr(warmup, "NEEDS_WAIT_S", 30.0)
+    monkeypatch.setitem(warmup.GROUPS, "provider", provider)
+    monkeypatch.setitem(warmup.GROUPS, "needer", lambda p: None)
+    for name in ("provider", "needer"):
+        monkeypatch.setitem(warmup.PROBES, name, (f"{__name__}:_never_compiled",))
+    monkeypatch.setitem(warmup.NEEDS, "needer", (f"{__name__}:_never_compiled",))
+    start = time.monotonic()
+    with Pool(2) as pool:
+        with pytest.raises(RuntimeError, match="the lane failed"):
+            warmup.compile_ahead(pool, Potential(12, 6), (("provider", "needer"),))
+    assert time.monotonic() - start < 15.0
