@@ -189,10 +189,11 @@ def lbfgs_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_st
             if searching[0] and searching[1]:
                 un[0], un[1] = energy_gradient_pulled_two(xn[0], xn[1], species, sigma, eps, r_cut, m, n, pull,
                                                           gn[0], gn[1])
-            elif searching[0]:
-                un[0] = energy_gradient_pulled(xn[0], species, sigma, eps, r_cut, m, n, pull, gn[0])
-            elif searching[1]:
-                un[1] = energy_gradient_pulled(xn[1], species, sigma, eps, r_cut, m, n, pull, gn[1])
+            elif searching[0] or searching[1]:
+                # one call for either lane: each call of the energy is one more copy of its code
+                # for numba to compile on a first run
+                lane = 0 if searching[0] else 1
+                un[lane] = energy_gradient_pulled(xn[lane], species, sigma, eps, r_cut, m, n, pull, gn[lane])
             for lane in range(2):
                 if searching[lane]:
                     if un[lane] <= u[lane] + 1e-4 * step[lane] * slope[lane] and np.isfinite(un[lane]):

@@ -23,8 +23,9 @@ time.  Callers in Python use minimize_stepwise; kernels call minimize.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, types
+from numba import njit
 
+from landscape.optimisation.lapack import dsyevd
 from landscape.potentials.energy import centroid, energy_gradient_pulled
 from landscape.potentials.hessian import hessian
 
@@ -165,38 +166,34 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
             for j in range(D):
                 d[j] *= max_step / biggest
             slope *= max_step / biggest
+        # backtracking on the Armijo condition.  Where no step down to 1e-12 is accepted (most
+        # often a pair sitting on r_cut that the gradient pulls outward, where the energy steps
+        # up), a tiny fixed step across (1e-9 sigma_LL for the biggest displacement), and on from
+        # the other side; a point that keeps bouncing between the two sides is no minimum and
+        # stays STALLED.  One energy call for both: LLVM optimises the energy's code once more
+        # for each place a kernel calls it, a first run's compile time
         step_length = 1.0
-        accepted = False
-        while step_length > 1e-12:
+        escaping = False
+        while True:
             for j in range(D):
                 xn[j] = x[j] + step_length * d[j]
             un = energy_gradient_pulled(xn, species, sigma, eps, r_cut, m, n, pull, gn)
-            if un <= u + 1e-4 * step_length * slope and np.isfinite(un):
-                accepted = True
+            if escaping or (un <= u + 1e-4 * step_length * slope and np.isfinite(un)):
                 break
             step_length *= 0.5
-        if not accepted:
-            # Most often a pair sitting on r_cut that the gradient pulls outward:
-            # the energy step refuses every step.  Step across it anyway (a tiny
-            # fixed displacement) and carry on from the other side; a point that
-            # keeps bouncing between the two sides is no minimum and stays STALLED.
-            update_memory = False  # a secant pair across the step means nothing
-            escapes += 1
-            if escapes > MAX_ESCAPES:
-                status = STALLED
-                break
-            big = biggest_step(d)
-            if not (big > 0.0 and np.isfinite(big)):
-                status = STALLED   # overflowed energies (bubbles all but on top of each other)
-                break
-            tiny = 1e-9 / big
-            for j in range(D):
-                xn[j] = x[j] + tiny * d[j]
-            un = energy_gradient_pulled(xn, species, sigma, eps, r_cut, m, n, pull, gn)
-            stored = 0
+            if not step_length > 1e-12:
+                escapes += 1
+                big = biggest_step(d)
+                if escapes > MAX_ESCAPES or not (big > 0.0 and np.isfinite(big)):
+                    status = STALLED   # (not finite: overflowed energies, bubbles all but on top of each other)
+                    break
+                escaping = True
+                step_length = 1e-9 / big
+        if status == STALLED:
+            break
+        if escaping:
+            stored = 0     # a secant pair across the step means nothing
             gamma = 1.0
-        else:
-            update_memory = True
         sy = 0.0
         yy = 0.0
         for k in range(D):
@@ -204,7 +201,7 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
             Y[head, k] = gn[k] - g[k]
             sy += S[head, k] * Y[head, k]
             yy += Y[head, k] * Y[head, k]
-        if update_memory and sy > 1e-20 and yy > 0.0:
+        if not escaping and sy > 1e-20 and yy > 0.0:
             rho[head] = 1.0 / sy
             gamma = sy / yy
             head = (head + 1) % M
@@ -218,7 +215,10 @@ def lbfgs(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step, pull=0
     return x, u, max_abs(g), it, status
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+# projected_newton_step and absolute_eigen_step: kernels of their own, not inline="always" as the
+# small helpers above are; inlining a function this size at numba's level costs a first run
+# (an empty numba cache) more compile time than compiling it apart and calling it
+@njit(cache=True, error_model="numpy")
 def projected_newton_step(H, g, x, p, A, rot):
     """Newton step p = -(H + c P)^-1 g with P the projector on the three rigid-body
     modes (two translations, rotation about the centroid) and c the largest
@@ -279,18 +279,7 @@ def projected_newton_step(H, g, x, p, A, rot):
     return True
 
 
-# LAPACK's dsyevd (scipy's, through numba's helper library): what numba's np.linalg.eigh calls,
-# without the checks and copies around it that cost a first run (an empty numba cache) about
-# 0.6 s of compilation.  Arguments: kind 'd', jobz 'V', uplo 'L', n, a (n x n, Fortran order;
-# eigenvectors on return), lda, w (n,); returns LAPACK's info.  The helper's name is numba's,
-# not public API: should a numba release rename it, the kernel fails to compile, loudly, and
-# tests/landscape/optimisation/test_minimize.py compares the step with np.linalg.eigh's.
-_dsyevd = types.ExternalFunction("numba_ez_xxxevd", types.intc(
-    types.char, types.char, types.char, types.intp, types.CPointer(types.float64), types.intp,
-    types.CPointer(types.float64)))
-
-
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def absolute_eigen_step(H, g, p):
     """p (D,) = -sum_k (v_k.g)/|lambda_k| v_k over the modes of H (D, D) with
     |lambda_k| > 1e-10 max|lambda|: the Newton step with every curvature made positive.
@@ -306,7 +295,7 @@ def absolute_eigen_step(H, g, p):
                 return
             V[a, b] = H[b, a]
     w = np.empty(D)
-    if _dsyevd(100, 86, 76, D, V.ctypes, D, w.ctypes) != 0:
+    if dsyevd(100, 86, 76, D, V.ctypes, D, w.ctypes) != 0:
         return
     lam_max = max(abs(w[0]), abs(w[-1]))
     for k in range(D):

@@ -117,8 +117,9 @@ def _hessian(potential: Potential) -> None:
 @group("newton", ("landscape.optimisation.minimize:newton_polish",),
        needs=_SHARED + ("landscape.potentials.hessian:hessian",))
 def _newton(potential: Potential) -> None:
-    """Newton polish for minimize_stepwise (its Cholesky and eigen steps inlined into it; the
-    Hessian, the energy and the helpers it calls are linked in from numba's cache)."""
+    """Newton polish for minimize_stepwise, with its Cholesky and eigen steps (kernels of their
+    own, compiled here; the Hessian, the energy and the helpers it calls are linked in from
+    numba's cache)."""
     from landscape.optimisation.minimize import NEWTON_ITERATIONS, newton_polish
     x, species = dimer_configuration(potential)
     m = MinimiserSettings()

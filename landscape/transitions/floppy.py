@@ -20,6 +20,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from landscape.optimisation.lapack import least_squares, singular_values_vectors
+from landscape.optimisation.minimize import dot, max_abs
 from landscape.transitions.saddle import rigid_modes
 
 # how a walk ended
@@ -61,7 +63,7 @@ def floppy_modes(x, pairs):
     M = np.zeros((C + 3, D))
     _copy_rows(M, 0, rigidity_matrix(x, pairs))
     _copy_rows(M, C, rigid_modes(x))
-    _, sv, Vt = np.linalg.svd(M)
+    sv, Vt = singular_values_vectors(M)
     tol = 1e-8 * sv[0]
     rank = 0
     for s in sv:
@@ -107,7 +109,7 @@ def floppy_walk(x0, species, contact, overlap, i, j, pairs, step, max_steps):
         if k == 0:
             sign = (x[2 * i] - x[2 * j]) * (v[2 * i] - v[2 * j]) + (x[2 * i + 1] - x[2 * j + 1]) * (v[2 * i + 1] - v[2 * j + 1])
         else:
-            sign = np.sum(v * previous)
+            sign = dot(v, previous)
         if sign < 0.0:
             v = -v
         biggest = 0.0
@@ -116,10 +118,10 @@ def floppy_walk(x0, species, contact, overlap, i, j, pairs, step, max_steps):
         x = x + (step / biggest) * v
         for _ in range(30):       # back onto the constraint curve
             residual = _squared_lengths(x, pairs) - target
-            if residual.shape[0] == 0 or np.max(np.abs(residual)) < 1e-13:   # no contact left to keep (N = 2)
+            if residual.shape[0] == 0 or max_abs(residual) < 1e-13:   # no contact left to keep (N = 2)
                 break
             R = 2.0 * rigidity_matrix(x, pairs)
-            x = x - np.linalg.lstsq(R, residual)[0]
+            x = x - least_squares(R, residual)
         previous = v
         for c in range(D):
             path[k + 1, c] = x[c]

@@ -26,6 +26,7 @@ from numba import njit
 
 from landscape.potentials.energy import centroid, energy_gradient_pulled
 from landscape.potentials.hessian import hessian
+from landscape.optimisation.lapack import symmetric_eigen
 from landscape.optimisation.minimize import max_abs, biggest_step
 
 CONVERGED, MAX_ITERATIONS, LOST = 0, 1, 2
@@ -64,7 +65,7 @@ def projected_modes(x, species, sigma, eps, r_cut, m, n):
         shift += abs(H[k, k])
     shift = 10.0 * shift + 1.0
     Hp = P @ H @ P + shift * (R.T @ R)   # rigid modes moved to the top of the spectrum
-    w, V = np.linalg.eigh(Hp)
+    w, V = symmetric_eigen(Hp)
     return w[:D - 3].copy(), V[:, :D - 3].copy()
 
 
@@ -174,26 +175,6 @@ def follow_mode(x0, direction, species, sigma, eps, r_cut, m, n, gtol, max_iter,
 
 
 @njit(cache=True)
-def search_batch(starts, directions, species, sigma, eps, r_cut, m, n, gtol, max_iter, trust0, trust_max):
-    """follow_mode for each row of starts (M, 2N) with directions (M, 2N).
-    Returns (x (M, 2N), U (M,), max|grad| (M,), status (M,))."""
-    M = starts.shape[0]
-    xs = np.empty_like(starts)
-    us = np.empty(M)
-    gs = np.empty(M)
-    st = np.empty(M, dtype=np.int64)
-    for k in range(M):
-        x, u, gmax, _, status = follow_mode(starts[k], directions[k], species, sigma, eps, r_cut, m, n, gtol,
-                                            max_iter, trust0, trust_max)
-        for j in range(x.shape[0]):      # not xs[k] = x: see follow_mode
-            xs[k, j] = x[j]
-        us[k] = u
-        gs[k] = gmax
-        st[k] = status
-    return xs, us, gs, st
-
-
-@njit(cache=True)
 def nudged_elastic_band(path, species, sigma, eps, r_cut, m, n, k_spring, iterations, step, max_move):
     """Climbing-image nudged elastic band: path (M, 2N) with fixed ends, relaxed in place by capped
     steepest descent on the NEB force (true force perpendicular to the tangent plus the spring
@@ -208,7 +189,8 @@ def nudged_elastic_band(path, species, sigma, eps, r_cut, m, n, k_spring, iterat
     for it in range(iterations):
         for a in range(M):
             energies[a] = energy_gradient_pulled(path[a], species, sigma, eps, r_cut, m, n, 0.0, g)
-            forces[a] = -g
+            for j in range(D):      # element loops, not forces[a] = -g: a row assignment compiles
+                forces[a, j] = -g[j]    # numba's shape-error message, seconds on a first run
         top = 1
         for a in range(2, M - 1):
             if energies[a] > energies[top]:
@@ -235,5 +217,6 @@ def nudged_elastic_band(path, species, sigma, eps, r_cut, m, n, k_spring, iterat
             big = biggest_step(h)
             if big > max_move:
                 h *= max_move / big
-            path[a] += h
+            for j in range(D):
+                path[a, j] += h[j]
     return top

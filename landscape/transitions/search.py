@@ -35,7 +35,7 @@ from landscape.optimisation.warmup import dimer_configuration, group
 from landscape.potentials.energy import energy, gradient
 from landscape.potentials.hessian import hessian
 from landscape.settings import ConnectSettings, MinimiserSettings, child_rng
-from landscape.transitions.saddle import CONVERGED, follow_mode, projected_modes, search_batch
+from landscape.transitions.saddle import CONVERGED, follow_mode, projected_modes
 
 
 
@@ -240,12 +240,16 @@ def search_from_minimum(task: SearchTask) -> SearchResult:
         starts.append(x + rng.normal(0.0, s.perturbation_size, x.shape))
         directions.append(rng.normal(0.0, 1.0, x.shape))
         kinds.append("perturbation")
-    xs, us, gs, status = search_batch(np.array(starts), np.array(directions), species, *potential.tables(),
-                                      task.classifier.minimiser.gradient_tol, s.max_iterations, s.trust, s.trust_max)
-    found = []
+    found, converged = [], 0
     for k in range(len(starts)):
-        if status[k] == CONVERGED:
-            ts = judge_and_connect(xs[k], us[k], gs[k], species, task.classifier, s, kinds[k], task.first_start + k)
+        # one search a call, from here: a kernel looping over them would hold follow_mode's code
+        # a second time, for numba to compile on a first run (seconds)
+        y, u, gmax, _, status = follow_mode(starts[k], directions[k], species, *potential.tables(),
+                                            task.classifier.minimiser.gradient_tol, s.max_iterations, s.trust,
+                                            s.trust_max)
+        if status == CONVERGED:
+            converged += 1
+            ts = judge_and_connect(y, u, gmax, species, task.classifier, s, kinds[k], task.first_start + k)
             if ts is not None:
                 found.append(ts)
     walks = to_contact = plateaus = 0
@@ -253,21 +257,21 @@ def search_from_minimum(task: SearchTask) -> SearchResult:
         walks, to_contact, plateaus, by_walks = floppy_walk_saddles(x, species, task.classifier, s,
                                                                     task.first_start + len(starts))
         found += by_walks
-    return SearchResult(int(np.count_nonzero(status == CONVERGED)), found, walks, to_contact, plateaus)
+    return SearchResult(converged, found, walks, to_contact, plateaus)
 
 
 # warm-up groups of `clusters connect` (landscape.optimisation.warmup): each kernel called on a
 # dimer with the argument types the searches' own calls have
-@group("saddle", ("landscape.transitions.saddle:search_batch", "landscape.transitions.saddle:projected_modes"))
+@group("saddle", ("landscape.transitions.saddle:follow_mode", "landscape.transitions.saddle:projected_modes"))
 def _compile_saddle(potential) -> None:
     x, species = dimer_configuration(potential)
     s, m = ConnectSettings(), MinimiserSettings()
     projected_modes(x, species, *potential.tables())
-    search_batch(x[None, :], np.ones((1, x.shape[0])), species, *potential.tables(), m.gradient_tol, 2,
-                 s.trust, s.trust_max)
+    follow_mode(x, np.ones(x.shape[0]), species, *potential.tables(), m.gradient_tol, 2, s.trust, s.trust_max)
 
 
-@group("walk", ("landscape.transitions.floppy:floppy_walk", "landscape.potentials.energy:energy"))
+@group("walk", ("landscape.transitions.floppy:floppy_walk", "landscape.potentials.energy:energy"),
+       needs=("landscape.transitions.saddle:rigid_modes",))
 def _compile_walk(potential) -> None:
     from landscape.transitions.floppy import floppy_walk
     x, species = dimer_configuration(potential)
@@ -285,6 +289,7 @@ def _compile_band(potential) -> None:
     nudged_elastic_band(np.stack([x, x, x]), species, *potential.tables(), 1.0, 2, 1e-3, 0.02)
 
 
-# the two searches side by side, then the catalogue look-up (landscape.optimisation.warmup) of
-# their ends beside connect's elastic band
-CONNECT = (("saddle", "walk"), ("look-up", "band"))
+# two lanes side by side (landscape.optimisation.warmup), of about equal work: the saddle search;
+# the elastic band, the floppy walk (which links in the saddle search's rigid-body modes from
+# numba's cache, NEEDS) and the catalogue look-up of the searches' ends
+CONNECT = (("saddle", ("band", "walk", "look-up")),)
