@@ -86,7 +86,7 @@ _SHARED = ("landscape.optimisation.minimize:max_abs", "landscape.optimisation.mi
            "landscape.optimisation.minimize:biggest_step", "landscape.potentials.energy:energy_gradient_pulled")
 
 
-@group("energy", _SHARED[-1:])
+@group("energy", _SHARED)
 def _energy(potential: Potential) -> None:
     """The energy and gradient, and the vector helpers of the two minimisers."""
     from landscape.optimisation.minimize import biggest_step, dot, max_abs
@@ -190,14 +190,18 @@ QUENCH_SAMPLE = (("batch-lbfgs", ("finish", "look-up")),)
 MINIMISER = ((("energy", "lbfgs"), "keys", ("hessian", "newton")),)
 
 
-def _run_lane(task: tuple[tuple[str, ...], Potential], others_done: Callable[[], bool] = lambda: False) -> None:
+def _never() -> bool:
+    return False
+
+
+def _run_lane(task: tuple[tuple[str, ...], Potential], others_done: Callable[[], bool] = _never) -> None:
     names, potential = task
     for name in names:
         _await(NEEDS.get(name, ()), potential, others_done)
         GROUPS[name](potential)
 
 
-def _await(needs: tuple[str, ...], potential: Potential, others_done: Callable[[], bool] = lambda: False) -> None:
+def _await(needs: tuple[str, ...], potential: Potential, others_done: Callable[[], bool] = _never) -> None:
     """Return once every kernel in needs is in numba's cache, once others_done() (a lane that
     was to compile them has ended, maybe in an error), or after NEEDS_WAIT_S."""
     deadline = time.monotonic() + NEEDS_WAIT_S
