@@ -90,19 +90,37 @@ def least_squares(a, b):
     return x
 
 
+# what eigen_rows returns
+SOLVED, NOT_FINITE, LAPACK_FAILED = 0, 1, 2
+
+
+@njit(cache=True)
+def eigen_rows(a, rows, w):
+    """The eigenpairs of the symmetric a (n, n), from its lower triangle, as dsyevd gives them
+    (np.linalg.eigh's, bit for bit), in place: w (n,) ascending, rows (n, n) with row k the k-th
+    eigenvector.  Returns SOLVED, NOT_FINITE (a is not; nothing computed) or LAPACK_FAILED."""
+    n = a.shape[0]
+    for i in range(n):             # row k: a's column k, so that LAPACK reads a in Fortran order
+        for j in range(n):
+            if not np.isfinite(a[i, j]):
+                return NOT_FINITE
+            rows[j, i] = a[i, j]
+    if dsyevd(100, 86, 76, n, rows.ctypes, n, w.ctypes) != 0:
+        return LAPACK_FAILED
+    return SOLVED
+
+
 @njit(cache=True)
 def symmetric_eigen(a):
     """(w (n,) ascending, V (n, n) with the eigenvectors as columns) of the symmetric a (n, n),
     from its lower triangle: np.linalg.eigh(a), bit for bit (dsyevd).  Raises
     np.linalg.LinAlgError, as eigh does, where a is not finite or LAPACK fails."""
     n = a.shape[0]
-    rows = np.empty((n, n))        # row k: a's column k, so that LAPACK reads a in Fortran order;
-    for i in range(n):             # the eigenvectors on return, one a row
-        for j in range(n):
-            if not np.isfinite(a[i, j]):
-                raise np.linalg.LinAlgError("LAPACK call: the matrix is not finite")
-            rows[j, i] = a[i, j]
+    rows = np.empty((n, n))
     w = np.empty(n)
-    if dsyevd(100, 86, 76, n, rows.ctypes, n, w.ctypes) != 0:
+    solved = eigen_rows(a, rows, w)
+    if solved == NOT_FINITE:
+        raise np.linalg.LinAlgError("LAPACK call: the matrix is not finite")
+    if solved != SOLVED:
         raise np.linalg.LinAlgError("symmetric_eigen: LAPACK's dsyevd failed")
     return w, rows.T

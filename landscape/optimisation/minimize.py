@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from landscape.optimisation.lapack import dsyevd
+from landscape.optimisation.lapack import SOLVED, eigen_rows
 from landscape.potentials.energy import centroid, energy_gradient_pulled
 from landscape.potentials.hessian import hessian
 
@@ -288,14 +288,9 @@ def absolute_eigen_step(H, g, p):
     D = g.shape[0]
     for j in range(D):
         p[j] = 0.0
-    V = np.empty((D, D))          # V[k] is the k-th eigenvector: H in Fortran order, then LAPACK's output
-    for a in range(D):
-        for b in range(D):
-            if not np.isfinite(H[a, b]):
-                return
-            V[a, b] = H[b, a]
+    V = np.empty((D, D))          # V[k] is the k-th eigenvector
     w = np.empty(D)
-    if dsyevd(100, 86, 76, D, V.ctypes, D, w.ctypes) != 0:
+    if eigen_rows(H, V, w) != SOLVED:
         return
     lam_max = max(abs(w[0]), abs(w[-1]))
     for k in range(D):
