@@ -29,10 +29,14 @@ from landscape.optimisation.minimize import (CONVERGED, MAX_ESCAPES, MAX_ITERATI
                                 biggest_step, finish_minimize, first_loop_step, memory_slot, second_loop_step)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _directions(S, Y, rho, alpha, stored, head, gamma, g, d, active):
     """d[l] = -H_l g[l], lbfgs's two-loop recursion, for each lane l with active[l]; the
-    steps both lanes take are interleaved.  S, Y (2, MEMORY, D); rho, alpha (2, MEMORY)."""
+    steps both lanes take are interleaved.  S, Y (2, MEMORY, D); rho, alpha (2, MEMORY).
+
+    A kernel of its own, not inline="always" in lbfgs_batch: numba inlines by copying a
+    function's code and running its passes again inside the caller, which cost a first
+    quench sample more than compiling this once."""
     D = g.shape[1]
     M = S.shape[1]
     n0 = stored[0] if active[0] else 0
@@ -91,34 +95,38 @@ def lbfgs_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_st
     Returns (x (K, 2N), U (K,), max|grad| (K,), iterations (K,), status (K,))."""
     K, D = starts.shape
     M = MEMORY
-    S = np.zeros((2, M, D))
-    Y = np.zeros((2, M, D))
-    rho = np.zeros((2, M))
-    alpha = np.zeros((2, M))
-    x = np.zeros((2, D))
-    g = np.zeros((2, D))
-    xn = np.zeros((2, D))
-    gn = np.zeros((2, D))
-    d = np.zeros((2, D))
-    u = np.zeros(2)
-    un = np.zeros(2)
-    gmax = np.zeros(2)
-    slope = np.zeros(2)
-    step = np.zeros(2)
-    gamma = np.ones(2)
-    stored = np.zeros(2, dtype=np.int64)
-    head = np.zeros(2, dtype=np.int64)
-    it = np.zeros(2, dtype=np.int64)
-    escapes = np.zeros(2, dtype=np.int64)
-    job = np.full(2, -1, dtype=np.int64)
-    active = np.zeros(2, dtype=np.bool_)
-    searching = np.zeros(2, dtype=np.bool_)
-    accepted = np.zeros(2, dtype=np.bool_)
+    # np.empty throughout, each entry written before it is read: np.zeros, np.ones and np.full
+    # are implementations of their own for numba to compile per shape and dtype (a first run's
+    # seconds), where np.empty's few are shared
+    S = np.empty((2, M, D))         # a lane's curvature pairs: rows k < stored of its job
+    Y = np.empty((2, M, D))
+    rho = np.empty((2, M))
+    alpha = np.empty((2, M))
+    x = np.empty((2, D))
+    g = np.empty((2, D))
+    xn = np.empty((2, D))
+    gn = np.empty((2, D))
+    d = np.empty((2, D))
+    u = np.empty(2)
+    un = np.empty(2)
+    gmax = np.empty(2)
+    slope = np.empty(2)
+    step = np.empty(2)
+    gamma = np.empty(2)
+    stored = np.empty(2, dtype=np.int64)
+    head = np.empty(2, dtype=np.int64)
+    it = np.empty(2, dtype=np.int64)
+    escapes = np.empty(2, dtype=np.int64)
+    job = np.empty(2, dtype=np.int64)
+    job[0] = job[1] = -1            # both lanes free
+    active = np.empty(2, dtype=np.bool_)
+    searching = np.empty(2, dtype=np.bool_)
+    accepted = np.empty(2, dtype=np.bool_)
     xs = np.empty((K, D))
     us = np.empty(K)
     gs = np.empty(K)
-    its = np.zeros(K, dtype=np.int64)
-    status = np.zeros(K, dtype=np.int64)
+    its = np.empty(K, dtype=np.int64)       # every row is written when its job ends
+    status = np.empty(K, dtype=np.int64)
     following = 0
     while True:
         # each lane: hand back a finished row, take the next, until its row needs an iteration

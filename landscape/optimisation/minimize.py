@@ -391,9 +391,14 @@ def minimize_stepwise(x0, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_
                                    max_step)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def finish_minimize(x, u, gmax, total, status, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_step):
-    """`minimize` after its first L-BFGS round, which returned (x, u, gmax, total, status)."""
+    """`minimize` after its first L-BFGS round, which returned (x, u, gmax, total, status).
+
+    inline="always": a kernel that called it as a compiled function of its own would link in
+    its code, lbfgs and newton_polish included, and LLVM would optimise all of it once for this
+    function and once again for the caller (batch_minimize.finish_rows, minimize); inlined, it
+    is optimised once, in the caller.  minimize_stepwise runs its Python source."""
     coarse = max(gtol, 1e-6)
     for rounds in range(3):
         if rounds > 0:

@@ -152,12 +152,30 @@ def energy_gradient_pulled(x, species, sigma, eps, r_cut, m, n, pull, g):
 
 
 @njit(cache=True, inline="always")
-def _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, ga, gb):
-    """energy_gradient_pulled's pair loop for two configurations of one species vector at once:
-    (U_a, U_b), gradients into ga, gb.  Each configuration gets exactly that loop's operations
-    in its order
-    (so the same bits); the two independent chains of additions interleave, which a single
-    chain's latency leaves the processor room for."""
+def _add_pull(x, pull, u, g):
+    """u + (pull/2) sum_i |x_i - centroid|^2, its gradient added into g."""
+    N = x.shape[0] // 2
+    cx, cy = centroid(x)
+    for i in range(N):
+        dx = x[2 * i] - cx
+        dy = x[2 * i + 1] - cy
+        u += 0.5 * pull * (dx * dx + dy * dy)
+        g[2 * i] += pull * dx
+        g[2 * i + 1] += pull * dy
+    return u
+
+
+@njit(cache=True, error_model="numpy")
+def energy_gradient_pulled_two(xa, xb, species, sigma, eps, r_cut, m, n, pull, ga, gb):
+    """energy_gradient_pulled of two configurations, xa and xb (2N,), at once: (U_a, U_b),
+    gradients into ga, gb; the same bits as two calls, in about 0.6 of their time.
+
+    Each configuration gets exactly energy_gradient_pulled's operations in its order (so the
+    same bits); the two independent chains of additions interleave, which a single chain's
+    latency leaves the processor room for.  The pair loop is written out here, not in an
+    inlined helper, as in energy_gradient_pulled."""
+    mh, nh, even = even_halves(m, n)
+    A, B = lj_coefficients(m, n)
     N = species.shape[0]
     mA = -m * A
     nB = n * B
@@ -211,30 +229,6 @@ def _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, 
         ga[2 * i + 1] = gya
         gb[2 * i] = gxb
         gb[2 * i + 1] = gyb
-    return ua, ub
-
-
-@njit(cache=True, inline="always")
-def _add_pull(x, pull, u, g):
-    """u + (pull/2) sum_i |x_i - centroid|^2, its gradient added into g."""
-    N = x.shape[0] // 2
-    cx, cy = centroid(x)
-    for i in range(N):
-        dx = x[2 * i] - cx
-        dy = x[2 * i + 1] - cy
-        u += 0.5 * pull * (dx * dx + dy * dy)
-        g[2 * i] += pull * dx
-        g[2 * i + 1] += pull * dy
-    return u
-
-
-@njit(cache=True, error_model="numpy")
-def energy_gradient_pulled_two(xa, xb, species, sigma, eps, r_cut, m, n, pull, ga, gb):
-    """energy_gradient_pulled of two configurations, xa and xb (2N,), at once: (U_a, U_b),
-    gradients into ga, gb; the same bits as two calls, in about 0.6 of their time."""
-    mh, nh, even = even_halves(m, n)
-    A, B = lj_coefficients(m, n)
-    ua, ub = _pair_sum_two(xa, xb, species, sigma, eps, r_cut, A, B, m, n, mh, nh, even, ga, gb)
     if pull == 0.0:
         return ua, ub
     return _add_pull(xa, pull, ua, ga), _add_pull(xb, pull, ub, gb)
