@@ -156,10 +156,35 @@ def _look_up(potential: Potential) -> None:
     classifier.classify(x, u, 0.0, species)
 
 
-@group("batch-lbfgs", ("landscape.optimisation.batch_minimize:lbfgs_batch",))
+_TWO_LANE = ("landscape.potentials.energy:energy_gradient_pulled_two",
+             "landscape.optimisation.batch_minimize:_directions")
+
+
+@group("two-lane-energy", _TWO_LANE[:1])
+def _two_lane_energy(potential: Potential) -> None:
+    """The block quench's energy of two configurations at once."""
+    from landscape.potentials.energy import energy_gradient_pulled_two
+    x, species = dimer_configuration(potential)
+    energy_gradient_pulled_two(x, x.copy(), species, *potential.tables(), 0.0, np.empty_like(x), np.empty_like(x))
+
+
+@group("two-lane-directions", _TWO_LANE[1:])
+def _two_lane_directions(potential: Potential) -> None:
+    """The block quench's two-loop recursion for two lanes (with no lane active: nothing done)."""
+    from landscape.optimisation.batch_minimize import _directions
+    from landscape.optimisation.minimize import MEMORY
+    x, _ = dimer_configuration(potential)
+    D = x.shape[0]
+    off = np.zeros(2, dtype=np.bool_)
+    zero = np.zeros(2, dtype=np.int64)
+    _directions(np.zeros((2, MEMORY, D)), np.zeros((2, MEMORY, D)), np.zeros((2, MEMORY)), np.zeros((2, MEMORY)),
+                zero, zero.copy(), np.ones(2), np.zeros((2, D)), np.zeros((2, D)), off)
+
+
+@group("batch-lbfgs", ("landscape.optimisation.batch_minimize:lbfgs_batch",), needs=_TWO_LANE)
 def _batch_lbfgs(potential: Potential) -> None:
-    """A classifier's block quench, its L-BFGS stages: the two-lane L-BFGS (with the two-lane
-    energy it calls)."""
+    """A classifier's block quench, its L-BFGS stages: the two-lane L-BFGS (the two-lane energy
+    and recursion it calls are linked in from numba's cache)."""
     from landscape.optimisation.batch_minimize import lbfgs_batch
     x, species = dimer_configuration(potential)
     m = MinimiserSettings()
@@ -178,9 +203,10 @@ def _finish(potential: Potential) -> None:
                 m.gradient_tol, m.max_iterations, m.max_step)
 
 
-# a quench sample: the block quench's two-lane L-BFGS beside the rest of it, then the catalogue
-# look-up
-QUENCH_SAMPLE = (("batch-lbfgs", ("finish", "look-up")),)
+# a quench sample, in three lanes: the two-lane energy, then the two-lane L-BFGS once the
+# recursion is compiled too (NEEDS); the recursion, then the rest of the block quench; the
+# catalogue look-up
+QUENCH_SAMPLE = ((("two-lane-energy", "batch-lbfgs"), ("two-lane-directions", "finish"), "look-up"),)
 
 # a build, in three lanes side by side: the energy then L-BFGS; the classifier's keys; the Hessian
 # then Newton polish, which waits for the energy (NEEDS) and links it in from numba's cache.  The
