@@ -30,7 +30,7 @@ from landscape.optimisation.minimize import (CONVERGED, MAX_ESCAPES, MAX_ITERATI
 
 
 @njit(cache=True)
-def _directions(S, Y, rho, alpha, stored, head, gamma, g, d, active):
+def two_lane_directions(S, Y, rho, alpha, stored, head, gamma, g, d, active):
     """d[l] = -H_l g[l], lbfgs's two-loop recursion, for each lane l with active[l]; the
     steps both lanes take are interleaved.  S, Y (2, MEMORY, D); rho, alpha (2, MEMORY).
 
@@ -162,7 +162,7 @@ def lbfgs_batch(starts, species, sigma, eps, r_cut, m, n, gtol, max_iter, max_st
             active[lane] = job[lane] >= 0
         if not (active[0] or active[1]):
             break
-        _directions(S, Y, rho, alpha, stored, head, gamma, g, d, active)
+        two_lane_directions(S, Y, rho, alpha, stored, head, gamma, g, d, active)
         for lane in range(2):
             searching[lane] = False
             accepted[lane] = False

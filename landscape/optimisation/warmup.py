@@ -157,7 +157,7 @@ def _look_up(potential: Potential) -> None:
 
 
 _TWO_LANE = ("landscape.potentials.energy:energy_gradient_pulled_two",
-             "landscape.optimisation.batch_minimize:_directions")
+             "landscape.optimisation.batch_minimize:two_lane_directions")
 
 
 @group("two-lane-energy", _TWO_LANE[:1])
@@ -171,14 +171,14 @@ def _two_lane_energy(potential: Potential) -> None:
 @group("two-lane-directions", _TWO_LANE[1:])
 def _two_lane_directions(potential: Potential) -> None:
     """The block quench's two-loop recursion for two lanes (with no lane active: nothing done)."""
-    from landscape.optimisation.batch_minimize import _directions
+    from landscape.optimisation.batch_minimize import two_lane_directions
     from landscape.optimisation.minimize import MEMORY
     x, _ = dimer_configuration(potential)
     D = x.shape[0]
     off = np.zeros(2, dtype=np.bool_)
     zero = np.zeros(2, dtype=np.int64)
-    _directions(np.zeros((2, MEMORY, D)), np.zeros((2, MEMORY, D)), np.zeros((2, MEMORY)), np.zeros((2, MEMORY)),
-                zero, zero.copy(), np.ones(2), np.zeros((2, D)), np.zeros((2, D)), off)
+    two_lane_directions(np.zeros((2, MEMORY, D)), np.zeros((2, MEMORY, D)), np.zeros((2, MEMORY)),
+                        np.zeros((2, MEMORY)), zero, zero.copy(), np.ones(2), np.zeros((2, D)), np.zeros((2, D)), off)
 
 
 @group("batch-lbfgs", ("landscape.optimisation.batch_minimize:lbfgs_batch",), needs=_TWO_LANE)
