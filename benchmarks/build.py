@@ -1,6 +1,9 @@
 """Time a full all-composition catalogue build, cold (empty numba cache) and warm; then the first connect.
 
-    python benchmarks/build.py [--nmax 7] [--potential 12,6] [--mixing jkr] [--workers K] [--no-connect]
+    python benchmarks/build.py [--nmax 7] [--potential 12,6] [--mixing jkr] [--workers K] [--no-connect] [--repeat 3]
+
+The cold build (an emptied private numba cache folder) and two warm ones, --repeat rounds:
+the ratio of each round's cold build to its faster warm one, and their median.
 
 The growth alone (--no-complete); with --nmax 8 or more also the default build,
 which checks each size (basin hopping, random quenches, the neighbourhood survey) before the next grows:
@@ -16,6 +19,7 @@ import argparse
 import os
 import resource
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -59,31 +63,45 @@ def main():
     ap.add_argument("--workers", type=int, default=os.cpu_count())
     ap.add_argument("--nmax", type=int, default=7)
     ap.add_argument("--no-connect", action="store_true", help="leave out the first connect")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="rounds of (cold, warm, warm), each from an emptied cache folder (default 3): this "
+                         "machine's speed drifts between runs, so the ratio is given per round and as the median")
     args = ap.parse_args()
+    if args.repeat < 1:
+        ap.error("--repeat must be at least 1")
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "bench.h5")
         cache = os.path.join(tmp, "numba-cache")
         rows = []
-        runs = [("cold (compiling)", False), ("warm", False), ("warm", False)]
+        ratios = []
+        runs = []
+        for r in range(args.repeat):
+            suffix = f", round {r + 1}" if args.repeat > 1 else ""
+            runs += [(f"cold (compiling){suffix}", False, r > 0), ("warm", False, False), ("warm", False, False)]
         if args.nmax >= 8:
             # the check's kernels (basin hopping's steps, the look-up) are not compiled by a growth
-            runs += [("check's kernels compiling", True), ("warm, with the check", True)]
-        for label, complete in runs:
+            runs += [("check's kernels compiling", True, False), ("warm, with the check", True, False)]
+        for label, complete, empty_cache in runs:
+            if empty_cache:
+                shutil.rmtree(cache, ignore_errors=True)
             wall, peak = run_build(args.potential, args.mixing, args.workers, out, cache, args.nmax, complete)
             catalog = read_catalog(out)
             mins = sum(e.stats["minimisations"] for e in catalog.entries.values())
             cands = sum(e.stats["candidates"] for e in catalog.entries.values())
             rows.append((label, wall, mins, mins / wall, cands / wall, peak / 1024))
+        for r in range(args.repeat):
+            cold, warm_a, warm_b = (row[1] for row in rows[3 * r:3 * r + 3])
+            ratios.append(cold / min(warm_a, warm_b))
         connects = [] if args.no_connect else [run_connect(out, args.workers, cache) for _ in range(2)]
     print(f"# full build N <= {args.nmax}, all compositions, LJ({args.potential}) {args.mixing}, "
           f"{args.workers} workers, {os.cpu_count()} cores; wall time includes interpreter start")
-    print(f"{'run':<22} {'wall s':>8} {'minimisations':>14} {'min/s':>9} {'cand/s':>9} {'peak MiB':>9}")
+    print(f"{'run':<27} {'wall s':>8} {'minimisations':>14} {'min/s':>9} {'cand/s':>9} {'peak MiB':>9}")
     for label, wall, mins, mps, cps, mem in rows:
-        print(f"{label:<22} {wall:8.2f} {mins:14d} {mps:9.0f} {cps:9.0f} {mem:9.0f}")
-    warm = min(wall for label, wall, *_ in rows[1:3])
-    print(f"first build / warm build: {rows[0][1] / warm:.2f}x")
+        print(f"{label:<27} {wall:8.2f} {mins:14d} {mps:9.0f} {cps:9.0f} {mem:9.0f}")
+    print("first build / warm build: " + ", ".join(f"{x:.2f}x" for x in ratios)
+          + (f" (median {statistics.median(ratios):.2f}x)" if len(ratios) > 1 else ""))
     for label, wall in zip(("connect first", "connect warm"), connects):
-        print(f"{label:<22} {wall:8.2f}")
+        print(f"{label:<27} {wall:8.2f}")
     if connects:
         print(f"first connect / warm connect: {connects[0] / connects[1]:.2f}x")
 

@@ -43,10 +43,9 @@ def main():
     summary = []
     if "build" not in skip:
         out = run("build.py")
-        walls = [float(m.group(2)) for m in re.finditer(r"^(cold \(compiling\)|warm)\s+([\d.]+)", out, re.M)]
-        if len(walls) >= 2:
-            summary.append(f"first build / warm build: {walls[0]:.1f} s / {min(walls[1:]):.1f} s = "
-                           f"{walls[0] / min(walls[1:]):.1f}x")
+        ratio = re.search(r"^first build / warm build: .*$", out, re.M)      # per round, and their median
+        if ratio:
+            summary.append(ratio.group(0))
         connects = [float(m.group(1)) for m in re.finditer(r"^connect (?:first|warm)\s+([\d.]+)", out, re.M)]
         if len(connects) == 2:
             summary.append(f"first connect / warm connect: {connects[0]:.1f} s / {connects[1]:.1f} s = "

@@ -41,7 +41,8 @@ def group(name: str, probes: tuple[str, ...], needs: tuple[str, ...] = ()):
     it compiles last (whose presence in numba's cache says the group has nothing to do); needs:
     'module:kernel' of kernels it calls that another lane of its stage compiles (or a group before
     it in its own lane).  It starts once they are in numba's cache, so that it loads them from
-    there rather than compiling them a second time."""
+    there rather than compiling them a second time; a need that no group of its stage probes for
+    is not waited for (the group compiles it itself)."""
     def register(fn):
         GROUPS[name] = fn
         PROBES[name] = probes
@@ -220,10 +221,13 @@ def _never() -> bool:
     return False
 
 
-def _run_lane(task: tuple[tuple[str, ...], Potential], others_done: Callable[[], bool] = _never) -> None:
-    names, potential = task
+def _run_lane(task: tuple[tuple[str, ...], Potential, frozenset], others_done: Callable[[], bool] = _never) -> None:
+    """Run a lane's groups in turn; task: (names, potential, the probes of every group its stage
+    runs).  A group waits only for needs that its stage compiles: a stage that does not compile
+    a kernel leaves it to the group (which compiles it, or loads it from numba's cache)."""
+    names, potential, compiled_here = task
     for name in names:
-        _await(NEEDS.get(name, ()), potential, others_done)
+        _await(tuple(p for p in NEEDS.get(name, ()) if p in compiled_here), potential, others_done)
         GROUPS[name](potential)
 
 
@@ -263,8 +267,9 @@ def compile_ahead(pool: Pool, potential: Potential, stages=MINIMISER) -> None:
     for stage in stages:
         if not stage:
             continue
+        compiled_here = frozenset(p for lane in stage for name in lane for p in PROBES[name])
         *others, own = stage
-        started = [pool.submit(_run_lane, (lane, potential)) for lane in others]
-        _run_lane((own, potential), lambda: any(future.done() for future in started))
+        started = [pool.submit(_run_lane, (lane, potential, compiled_here)) for lane in others]
+        _run_lane((own, potential, compiled_here), lambda: any(future.done() for future in started))
         for future in started:
             future.result()

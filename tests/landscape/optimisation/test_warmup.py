@@ -140,12 +140,43 @@ def test_a_group_waits_for_what_it_needs(monkeypatch, tmp_path):
     seen = []
     monkeypatch.setitem(warmup.GROUPS, "provider", provider)
     monkeypatch.setitem(warmup.GROUPS, "needer", lambda p: seen.append((tmp_path / "_provided").exists()))
-    for name in ("provider", "needer"):
-        monkeypatch.setitem(warmup.PROBES, name, (f"{__name__}:_never_compiled",))
+    monkeypatch.setitem(warmup.PROBES, "provider", (f"{__name__}:_provided",))
+    monkeypatch.setitem(warmup.PROBES, "needer", (f"{__name__}:_never_compiled",))
     monkeypatch.setitem(warmup.NEEDS, "needer", (f"{__name__}:_provided",))
     with Pool(2) as pool:
         warmup.compile_ahead(pool, Potential(12, 6), (("provider", "needer"),))
     assert seen == [True]
+
+
+def test_a_group_does_not_wait_for_a_need_its_stage_does_not_compile(monkeypatch):
+    # the quench sample's stage compiles the two-lane energy that batch-lbfgs needs; the
+    # completeness check's stage runs batch-lbfgs without it: there it must compile it, not wait
+    waited = []
+    monkeypatch.setattr(warmup, "_await", lambda needs, potential, others_done=None: waited.append(needs))
+    for name in ("other", "needer"):
+        monkeypatch.setitem(warmup.GROUPS, name, lambda p: None)
+        monkeypatch.setitem(warmup.PROBES, name, (f"{__name__}:_never_compiled",))
+    monkeypatch.setitem(warmup.NEEDS, "needer", (f"{__name__}:_provided", f"{__name__}:_never_compiled"))
+    with Pool(2) as pool:
+        warmup.compile_ahead(pool, Potential(12, 6), (("other", "needer"),))
+    assert waited == [(f"{__name__}:_never_compiled",)]      # needer, here: only what its stage probes for
+
+
+def test_the_commands_stages_compile_every_need_they_wait_for():
+    from enumerate.certify import CERTIFY
+    from enumerate.completeness import CHECK
+    from landscape.transitions.search import CONNECT
+    for stages in (warmup.MINIMISER, warmup.QUENCH_SAMPLE, CONNECT, CHECK, CERTIFY):
+        for stage in stages:
+            lanes = [(entry,) if isinstance(entry, str) else entry for entry in stage]
+            for lane in lanes:
+                for k, name in enumerate(lane):
+                    # what the other lanes and the groups before it in its own lane compile
+                    before = {p for other in lanes if other is not lane for g in other for p in warmup.PROBES[g]}
+                    before |= {p for g in lane[:k] for p in warmup.PROBES[g]}
+                    after = {p for g in lane[k + 1:] for p in warmup.PROBES[g]}
+                    # a need compiled only later in its own lane would be waited for in vain
+                    assert not (set(warmup.NEEDS.get(name, ())) & after - before), (stage, name)
 
 
 def test_a_need_never_met_stops_the_wait(monkeypatch):
